@@ -26,6 +26,11 @@ class CellBackend {
   virtual void execute(const ToolPath& path, const std::string& what) = 0;
   // Scans the part top and returns the surface in the workpiece frame.
   virtual Cloud::Ptr scan(int cycle, const std::string& what) = 0;
+  // Plans the correction of one scan (step 3). The default runs laam::planCorrection here; the
+  // ROS cell hands the scan to the CorrectionPlanner nodelet instead (its live-tuned parameters,
+  // markers and report), and returns what it planned.
+  virtual CorrectionPlan plan(const Cloud& scan, const PolygonWithHoles& section, const PlannerParams& params,
+                              int cycle);
 };
 
 struct BuildSpec {

@@ -20,6 +20,11 @@ const char* buildStepName(BuildStep step) {
   return "unknown";
 }
 
+CorrectionPlan CellBackend::plan(const Cloud& scan, const PolygonWithHoles& section, const PlannerParams& params,
+                                 int /*cycle*/) {
+  return planCorrection(scan, section, params);
+}
+
 SurfaceStats measureSurface(const Cloud& scan, const std::vector<PolygonWithHoles>& section,
                             const FilterParams& filter, double edge_margin) {
   Cloud::Ptr f = filterCloud(scan, filter);
@@ -95,7 +100,7 @@ BuildOutcome runBuild(const BuildSpec& spec, CellBackend& cell, const BuildObser
     PlannerParams pp = spec.planner;
     pp.layer_height = h;
     pp.max_top = std::min(pp.max_top, spec.total_height);
-    rec.plan = planCorrection(*scan, section.front(), pp);
+    rec.plan = cell.plan(*scan, section.front(), pp, cycle);
     rec.height_before = rec.plan.z_mean;
     rec.delta_h = rec.plan.delta_h;
     rec.plan_time = rec.plan.times.total;
