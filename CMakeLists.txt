@@ -21,7 +21,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost REQUIRED COMPONENTS program_options)
 
 add_message_files(FILES ToolSegment.msg ToolPath.msg DefectReport.msg RobotState.msg HeightMap.msg)
-add_service_files(FILES GetResolution.srv SetResolution.srv GetAvailableResolutions.srv)
+add_service_files(FILES GetResolution.srv SetResolution.srv GetAvailableResolutions.srv PlanCorrection.srv)
 add_action_files(FILES BuildPart.action ExecuteProgram.action)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs sensor_msgs actionlib_msgs)
 

@@ -7,6 +7,9 @@
 //      /laam/plan/report       laam_correction/DefectReport (latched)
 //      /laam/plan/markers      visualization_msgs/MarkerArray (built only while someone listens)
 //      ~plan                   std_srvs/Trigger: plan the last scan again
+//      ~plan_at                laam_correction/PlanCorrection: plan a given scan at a given nominal
+//                              height (and part), publish as above and return the plan (the
+//                              CellSupervisor's step 3)
 // Parameters (see cfg/CorrectionPlanner.cfg for the live-tunable ones and docs/cad_and_planner.md):
 //      ~frame (string, "workpiece"), ~part_file (STL path), ~part_unit_scale (m per STL unit),
 //      ~nominal_height (m), ~section_size ([m, m]), ~section_centre ([m, m]). An unusable
@@ -14,6 +17,7 @@
 #include <dynamic_reconfigure/server.h>
 #include <laam_correction/CorrectionPlannerConfig.h>
 #include <laam_correction/DefectReport.h>
+#include <laam_correction/PlanCorrection.h>
 #include <laam_correction/ToolPath.h>
 #include <nodelet/nodelet.h>
 #include <pcl_conversions/pcl_conversions.h>
@@ -25,6 +29,7 @@
 
 #include <boost/thread/recursive_mutex.hpp>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
@@ -47,6 +52,7 @@ laam::PlannerParams toParams(const CorrectionPlannerConfig& c) {
   p.hull_delta = c.hull_delta;
   p.hull_core_only = c.hull_core_only;
   p.boundary_snap = c.boundary_snap;
+  p.edge_margin = c.edge_margin;
   p.zigzag.dx = c.zigzag_dx;
   p.zigzag.dy = c.zigzag_dy;
   p.zigzag.nl = c.zigzag_nl;
@@ -107,6 +113,8 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
     if (!part_file.empty()) {
       try {
         part_ = std::make_unique<laam::PartMesh>(laam::PartMesh::fromFile(part_file, unit_scale));
+        part_path_ = part_file;
+        part_scale_ = unit_scale;
         NODELET_INFO("part %s: %zu faces, height %.4f m, volume %.3e m^3", part_file.c_str(), part_->faceCount(),
                      part_->max().z() - part_->min().z(), part_->volume());
       } catch (const std::exception& e) {
@@ -138,6 +146,57 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
     });
     scan_sub_ = nh.subscribe("/laam/scan/cloud", 1, &CorrectionPlannerNodelet::onScan, this);
     plan_srv_ = pnh.advertiseService("plan", &CorrectionPlannerNodelet::onPlanService, this);
+    plan_at_srv_ = pnh.advertiseService("plan_at", &CorrectionPlannerNodelet::onPlanAt, this);
+  }
+
+  bool onPlanAt(laam_correction::PlanCorrection::Request& req, laam_correction::PlanCorrection::Response& res) {
+    // The scan arrives on another callback thread of the manager: wait for it (bounded).
+    const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(std::max(0.0, req.scan_wait));
+    sensor_msgs::PointCloud2ConstPtr scan;
+    for (;;) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (last_scan_ && (req.scan_stamp.isZero() || last_scan_->header.stamp == req.scan_stamp)) scan = last_scan_;
+      }
+      if (scan || ros::WallTime::now() > give_up || !ros::ok()) break;
+      ros::WallDuration(0.01).sleep();
+    }
+    if (!scan) {
+      res.success = false;
+      res.message = req.scan_stamp.isZero() ? "no scan received yet on /laam/scan/cloud"
+                                            : "the scan stamped " + std::to_string(req.scan_stamp.toSec()) +
+                                                  " s never arrived on /laam/scan/cloud";
+      return true;
+    }
+    if (!req.part_file.empty()) {
+      const double scale = req.part_unit_scale > 0 ? req.part_unit_scale : 1.0;
+      std::lock_guard<std::mutex> plan_lock(plan_mutex_);
+      if (req.part_file != part_path_ || scale != part_scale_) {
+        try {
+          part_ = std::make_unique<laam::PartMesh>(laam::PartMesh::fromFile(req.part_file, scale));
+          part_error_.clear();
+          part_path_ = req.part_file;
+          part_scale_ = scale;
+        } catch (const std::exception& e) {
+          res.success = false;
+          res.message = "cannot use the part " + req.part_file + ": " + e.what();
+          return true;
+        }
+      }
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      nominal_height_ = req.nominal_height;
+      cycle_ = req.cycle;
+    }
+    laam_correction::DefectReport::Ptr report;
+    laam_correction::ToolPath::Ptr path;
+    const bool ok = plan(scan, req.max_top > 0 ? req.max_top : std::numeric_limits<double>::infinity(), &report, &path);
+    res.success = ok;
+    if (report) res.report = *report;
+    if (path) res.toolpath = *path;
+    res.message = ok ? "planned" : (report && !report->warnings.empty() ? report->warnings.back() : "planning failed");
+    return true;
   }
 
   void onReconfigure(const CorrectionPlannerConfig& c) {
@@ -198,7 +257,9 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
   }
 
   // Returns true when a plan (possibly with no correction layer) was published.
-  bool plan(const sensor_msgs::PointCloud2ConstPtr& msg) {
+  // out_report / out_path (optional) receive the published messages (read-only afterwards).
+  bool plan(const sensor_msgs::PointCloud2ConstPtr& msg, double max_top = std::numeric_limits<double>::infinity(),
+            laam_correction::DefectReport::Ptr* out_report = nullptr, laam_correction::ToolPath::Ptr* out_path = nullptr) {
     std::lock_guard<std::mutex> plan_lock(plan_mutex_);  // one plan at a time
     laam::PlannerParams params;
     double height;
@@ -209,7 +270,9 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
       height = nominal_height_;
       cycle = cycle_;
     }
+    params.max_top = max_top;
     auto report = boost::make_shared<laam_correction::DefectReport>();
+    if (out_report) *out_report = report;
     report->header.frame_id = frame_;
     report->header.stamp = msg->header.stamp;
     report->cycle = cycle;
@@ -272,6 +335,7 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
     for (const auto& w : result.warnings) report->warnings.push_back(w);
 
     auto path = boost::make_shared<laam_correction::ToolPath>();
+    if (out_path) *out_path = path;
     path->header.frame_id = frame_;
     path->header.stamp = ros::Time::now();
     path->kind = "correction";
@@ -359,6 +423,8 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
   std::string frame_;
   std::unique_ptr<laam::PartMesh> part_;
   std::string part_error_;  // set when ~part_file was given but could not be used
+  std::string part_path_;   // file part_ was read from
+  double part_scale_ = 1.0; // its unit scale
   laam::PolygonWithHoles rectangle_;
 
   std::mutex mutex_;       // guards the fields below
@@ -372,7 +438,7 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
   std::unique_ptr<dynamic_reconfigure::Server<CorrectionPlannerConfig>> reconfigure_;
   ros::Publisher toolpath_pub_, report_pub_, markers_pub_;
   ros::Subscriber scan_sub_, height_sub_;
-  ros::ServiceServer plan_srv_;
+  ros::ServiceServer plan_srv_, plan_at_srv_;
 };
 
 }  // namespace laam_correction

@@ -60,6 +60,7 @@ class ProcessTwinNodelet : public nodelet::Nodelet {
     try {
       initial_ = laam::makeHeightGrid(x_min, x_max, y_min, y_max, res, substrate_z_);
       twin_.reset(new laam::DepositionTwin(initial_, d));
+      params_ = d;
     } catch (const std::exception& e) {
       NODELET_FATAL("ProcessTwin: bad parameters: %s", e.what());
       throw;
@@ -199,13 +200,15 @@ class ProcessTwinNodelet : public nodelet::Nodelet {
   bool onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      twin_->reset(initial_);
+      // ~seed is read again: each build sets its powder-flow seed before resetting the twin.
+      params_.seed = std::uint32_t(getPrivateNodeHandle().param("seed", int(params_.seed)));
+      twin_.reset(new laam::DepositionTwin(initial_, params_));
       have_last_ = false;
       laser_events_.clear();
     }
     publishMap(ros::Time::now());
     res.success = true;
-    res.message = "twin reset to the bare substrate";
+    res.message = "twin reset to the bare substrate, powder-flow seed " + std::to_string(params_.seed);
     return true;
   }
 
@@ -213,6 +216,7 @@ class ProcessTwinNodelet : public nodelet::Nodelet {
   double substrate_z_ = 0, nominal_cx_ = 0, nominal_cy_ = 0, nominal_sx_ = 0, nominal_sy_ = 0, nominal_h_ = 0;
   int cloud_stride_ = 5;
   laam::HeightGrid initial_;
+  laam::DepositionParams params_;
   std::unique_ptr<laam::DepositionTwin> twin_;
   std::unique_ptr<tf2_ros::Buffer> buffer_;
   std::unique_ptr<tf2_ros::TransformListener> listener_;

@@ -348,6 +348,11 @@ void ControllerEmulator::sendEgm() {
   msg.mutable_rapidexecstate()->set_state(task_.state() == rapid::RapidTask::State::Running
                                               ? abb::egm::EgmRapidCtrlExecState::RAPID_RUNNING
                                               : abb::egm::EgmRapidCtrlExecState::RAPID_STOPPED);
+  // Simulation convention: the digital outputs (in --signals order) as test signals, so that the
+  // deposition twin sees the laser switch at the controller's EGM rate rather than at the RWS
+  // polling rate (docs/controller_emulator.md). A real IRC5 sends its configured test signals.
+  auto* ts = msg.mutable_testsignals();
+  for (const auto& name : options_.signals) ts->add_signals(task_.output(name));
   const std::string bytes = msg.SerializeAsString();
   sockaddr_in to{};
   to.sin_family = AF_INET;
