@@ -61,3 +61,13 @@ if(CATKIN_ENABLE_TESTING AND TARGET laam_nodelets AND TARGET laam_abb_emulator)
   target_link_libraries(test_rapid_bridge_emulator laam_abb_emulator laam_abb ${catkin_LIBRARIES})
   add_dependencies(test_rapid_bridge_emulator laam_nodelets ${PROJECT_NAME}_generate_messages_cpp)
 endif()
+
+if(CATKIN_ENABLE_TESTING AND TARGET laam_nodelets AND TARGET abb_controller_emulator)
+  # The chain RAPID -> emulator process -> /joint_states -> robot_state_publisher -> tf, with the
+  # cell's tool and work object (config/bridge.yaml). Needs robot_state_publisher at run time.
+  add_rostest_gtest(test_bridge_chain test/bridge_chain.test test/test_bridge_chain.cpp)
+  target_include_directories(test_bridge_chain PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_bridge_chain laam_abb ${catkin_LIBRARIES})
+  add_dependencies(test_bridge_chain laam_nodelets abb_controller_emulator
+    ${PROJECT_NAME}_generate_messages_cpp)
+endif()

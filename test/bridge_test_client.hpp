@@ -1,7 +1,9 @@
 // Test-side client of the RapidBridge nodelet for the rostests: watches /laam/robot/state,
-// /joint_states and /clock, sends ToolPath requests, and talks RWS to the controller itself.
+// /joint_states and /clock, sends ToolPath requests (topic ~program or action ~execute), and
+// talks RWS to the controller itself.
 #pragma once
 
+#include <actionlib/client/simple_action_client.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
@@ -11,11 +13,61 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 
+#include "laam_correction/ExecuteProgramAction.h"
 #include "laam_correction/RobotState.h"
 #include "laam_correction/ToolPath.h"
 #include "laam_correction/rws_client.hpp"
 
 namespace laam_test {
+
+// One ~execute client with the feedback it received (several may talk to the same server).
+class ExecuteClient {
+ public:
+  using Client = actionlib::SimpleActionClient<laam_correction::ExecuteProgramAction>;
+  explicit ExecuteClient(const std::string& action = "/rapid_bridge/execute")
+      : client_(action, /*spin_thread=*/false) {}
+  bool waitForServer(double seconds) {
+    // Wall-clock wait: with use_sim_time ROS time may not move yet.
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
+    while (ros::ok() && ros::WallTime::now() < end) {
+      if (client_.isServerConnected()) return true;
+      ros::WallDuration(0.05).sleep();
+    }
+    return client_.isServerConnected();
+  }
+  void send(const laam_correction::ToolPath& path) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      feedback_.clear();
+    }
+    laam_correction::ExecuteProgramGoal goal;
+    goal.path = path;
+    client_.sendGoal(goal, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
+                     [this](const laam_correction::ExecuteProgramFeedbackConstPtr& f) {
+                       std::lock_guard<std::mutex> lock(mutex_);
+                       feedback_.push_back(*f);
+                     });
+  }
+  // Waits (wall clock) until the goal is done; returns its final state.
+  actionlib::SimpleClientGoalState waitDone(double seconds) {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
+    while (ros::ok() && ros::WallTime::now() < end && !client_.getState().isDone())
+      ros::WallDuration(0.01).sleep();
+    return client_.getState();
+  }
+  laam_correction::ExecuteProgramResultConstPtr result() { return client_.getResult(); }
+  std::vector<laam_correction::ExecuteProgramFeedback> feedback() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return feedback_;
+  }
+  Client& client() { return client_; }
+
+ private:
+  Client client_;
+  std::mutex mutex_;
+  std::vector<laam_correction::ExecuteProgramFeedback> feedback_;
+};
+
 class Bridge {
  public:
   Bridge() {

@@ -37,6 +37,8 @@ std::string robotMessage(unsigned seq, double j1_deg, double ext1_deg) {
   pose->mutable_orient()->set_u3(0.0);
   m.mutable_motorstate()->set_state(abb::egm::EgmMotorState::MOTORS_ON);
   m.mutable_rapidexecstate()->set_state(abb::egm::EgmRapidCtrlExecState::RAPID_RUNNING);
+  m.mutable_testsignals()->add_signals(1.0);  // the emulator's doLaserOn
+  m.mutable_testsignals()->add_signals(0.0);  // doScanTrigger
   return m.SerializeAsString();
 }
 
@@ -69,6 +71,9 @@ TEST(EgmReceiver, ParsesDegreesToRadiansAndClock) {
   EXPECT_NEAR(s.position[2], 0.8, 1e-12);
   EXPECT_TRUE(s.motors_on);
   EXPECT_TRUE(s.rapid_running);
+  ASSERT_EQ(s.test_signals.size(), 2u);
+  EXPECT_EQ(s.test_signals[0], 1.0);
+  EXPECT_EQ(s.test_signals[1], 0.0);
 }
 
 TEST(EgmReceiver, RejectsBadDatagrams) {

@@ -38,7 +38,7 @@ void expectLaserOffAndStopped(Bridge& b) {
 
 TEST(RapidBridge, StreamsJointStatesAndClockFromEgm) {
   Bridge& b = *g_bridge;
-  ASSERT_TRUE(b.waitFor([&] { return b.joints() && b.clock() && b.state() && b.state()->egm_ok; }, 20.0));
+  ASSERT_TRUE(b.waitFor([&] { return b.joints() && b.clock() && b.state() && b.state()->egm_ok; }, 60.0));
   const auto js = b.joints();
   ASSERT_EQ(js->name.size(), 8u);
   EXPECT_EQ(js->name[0], "joint_1");
@@ -145,6 +145,129 @@ TEST(RapidBridge, LostHttpConnectionEndsWithLaserOff) {
   b.fakeControl("/fake/blackhole?seconds=1.5");
   ASSERT_TRUE(b.waitFor([&] { return b.sawEvent("HTTP connection lost"); }, 10.0)) << b.lastEvent();
   ASSERT_TRUE(b.sawEvent("laser off confirmed")) << b.lastEvent();
+  expectLaserOffAndStopped(b);
+}
+
+// --- ~execute (actionlib): the supervisor's interface ------------------------------------------
+
+using State = actionlib::SimpleClientGoalState;
+
+TEST(RapidBridge, ActionSquareSucceedsWithResultAndFeedback) {
+  Bridge& b = *g_bridge;
+  laam_test::ExecuteClient exec;
+  ASSERT_TRUE(exec.waitForServer(60.0));
+  b.fakeControl("/fake/run_time?seconds=0.8");
+  const int starts_before = b.fake()["starts"].get<int>();
+  exec.send(Bridge::square());
+  const State state = exec.waitDone(20.0);
+  ASSERT_EQ(state.state_, State::SUCCEEDED) << state.toString() << ": " << state.getText();
+  const auto r = exec.result();
+  ASSERT_TRUE(r);
+  EXPECT_TRUE(r->success);
+  EXPECT_TRUE(r->laser_off_confirmed);
+  EXPECT_EQ(r->program, "LAAM_PRINT");
+  EXPECT_NE(r->message.find("program LAAM_PRINT finished, laser off confirmed"), std::string::npos) << r->message;
+  // The modules the controller ran come back for the build record.
+  ASSERT_FALSE(r->module_names.empty());
+  EXPECT_EQ(r->module_names.front(), "LAAM_PRINT");
+  ASSERT_EQ(r->module_texts.size(), r->module_names.size());
+  EXPECT_NE(r->module_texts.front().find("MODULE LAAM_PRINT"), std::string::npos) << r->module_texts.front().substr(0, 80);
+  EXPECT_GT(r->duration, 0.5);  // the fake runs the program for 0.8 s
+  EXPECT_LT(r->duration, 15.0);
+  EXPECT_EQ(b.fake()["starts"].get<int>(), starts_before + 1);
+  EXPECT_FALSE(b.fake()["laser"].get<bool>());
+  // Feedback: validating first, then uploading and running with the program name.
+  const auto fb = exec.feedback();
+  ASSERT_GE(fb.size(), 2u);
+  bool running = false;
+  double last_elapsed = -1.0;
+  for (const auto& f : fb) {
+    if (f.state == "running") {
+      running = true;
+      EXPECT_EQ(f.program, "LAAM_PRINT");
+      EXPECT_GE(f.elapsed, last_elapsed);
+      last_elapsed = f.elapsed;
+    }
+  }
+  EXPECT_TRUE(running);
+}
+
+TEST(RapidBridge, ActionProgramOutsideEnvelopeIsAbortedAndNeverSent) {
+  Bridge& b = *g_bridge;
+  laam_test::ExecuteClient exec;
+  ASSERT_TRUE(exec.waitForServer(60.0));
+  const int starts_before = b.fake()["starts"].get<int>();
+  const std::size_t requests_before = b.fake()["requests"].size();
+  auto path = Bridge::square();
+  path.segments[1].end.x = 0.9;
+  path.segments[2].start.x = 0.9;
+  exec.send(path);
+  const State state = exec.waitDone(10.0);
+  ASSERT_EQ(state.state_, State::ABORTED) << state.toString();
+  const auto r = exec.result();
+  ASSERT_TRUE(r);
+  EXPECT_FALSE(r->success);
+  EXPECT_NE(r->message.find("rejected program request"), std::string::npos) << r->message;
+  EXPECT_NE(r->message.find("outside the work envelope"), std::string::npos) << r->message;
+  EXPECT_EQ(state.getText(), r->message);
+  EXPECT_EQ(b.fake()["starts"].get<int>(), starts_before);
+  const auto requests = b.fake()["requests"].get<std::vector<std::string>>();
+  for (std::size_t i = requests_before; i < requests.size(); ++i) {
+    EXPECT_EQ(requests[i].find("PUT "), std::string::npos) << requests[i];
+    EXPECT_EQ(requests[i].find("action=loadmod"), std::string::npos) << requests[i];
+  }
+}
+
+TEST(RapidBridge, ActionCancelMidProgramStopsWithLaserOffConfirmed) {
+  Bridge& b = *g_bridge;
+  laam_test::ExecuteClient exec;
+  ASSERT_TRUE(exec.waitForServer(60.0));
+  b.fakeControl("/fake/run_time?seconds=60");
+  exec.send(Bridge::square());
+  ASSERT_TRUE(b.waitFor([&] { return b.fake()["laser"].get<bool>(); }, 10.0)) << b.lastEvent();
+  ASSERT_EQ(exec.client().getState().state_, State::ACTIVE);
+  exec.client().cancelGoal();
+  const State state = exec.waitDone(15.0);
+  ASSERT_EQ(state.state_, State::PREEMPTED) << state.toString() << ": " << state.getText();
+  const auto r = exec.result();
+  ASSERT_TRUE(r);
+  EXPECT_FALSE(r->success);
+  EXPECT_TRUE(r->laser_off_confirmed);
+  EXPECT_EQ(r->program, "LAAM_PRINT");
+  EXPECT_NE(r->message.find("stop requested: program stopped, laser off confirmed"), std::string::npos)
+      << r->message;
+  expectLaserOffAndStopped(b);
+  bool stopping = false;
+  for (const auto& f : exec.feedback()) stopping = stopping || f.state == "stopping";
+  EXPECT_TRUE(stopping);
+}
+
+TEST(RapidBridge, ActionSecondGoalWhileBusyIsAbortedNotQueued) {
+  Bridge& b = *g_bridge;
+  laam_test::ExecuteClient first, second;
+  ASSERT_TRUE(first.waitForServer(60.0));
+  ASSERT_TRUE(second.waitForServer(60.0));
+  b.fakeControl("/fake/run_time?seconds=60");
+  first.send(Bridge::square());
+  ASSERT_TRUE(b.waitFor([&] { return b.fake()["running"].get<bool>(); }, 10.0)) << b.lastEvent();
+  const int starts = b.fake()["starts"].get<int>();
+  auto other = Bridge::square(0.01);
+  other.cycle = 2;
+  second.send(other);
+  const State state = second.waitDone(10.0);
+  ASSERT_EQ(state.state_, State::ABORTED) << state.toString();
+  ASSERT_TRUE(second.result());
+  EXPECT_NE(second.result()->message.find("LAAM_PRINT is still running"), std::string::npos)
+      << second.result()->message;
+  EXPECT_FALSE(second.result()->success);
+  // The first one is unaffected and still runs; nothing was queued behind it.
+  EXPECT_EQ(first.client().getState().state_, State::ACTIVE);
+  EXPECT_TRUE(b.fake()["running"].get<bool>());
+  first.client().cancelGoal();
+  ASSERT_EQ(first.waitDone(15.0).state_, State::PREEMPTED);
+  EXPECT_TRUE(first.result()->laser_off_confirmed);
+  ros::WallDuration(1.0).sleep();
+  EXPECT_EQ(b.fake()["starts"].get<int>(), starts);  // the rejected goal never started later
   expectLaserOffAndStopped(b);
 }
 

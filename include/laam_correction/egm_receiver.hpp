@@ -30,6 +30,7 @@ struct EgmState {
   double orientation[4] = {1, 0, 0, 0}; // feedBack.cartesian.orient u0..u3 (w, x, y, z)
   bool motors_on = false;               // motorState == MOTORS_ON
   bool rapid_running = false;           // rapidExecState == RAPID_RUNNING
+  std::vector<double> test_signals;     // testSignals.signals (the emulator: its digital outputs)
   double controllerTime() const { return double(clock_sec) + 1e-6 * double(clock_usec); }  // s
 };
 

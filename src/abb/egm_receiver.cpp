@@ -75,6 +75,8 @@ EgmState parseEgmRobot(const std::string& datagram) {
                 robot.motorstate().state() == abb::egm::EgmMotorState::MOTORS_ON;
   s.rapid_running = robot.has_rapidexecstate() &&
                     robot.rapidexecstate().state() == abb::egm::EgmRapidCtrlExecState::RAPID_RUNNING;
+  if (robot.has_testsignals())
+    for (double v : robot.testsignals().signals()) s.test_signals.push_back(v);
   return s;
 }
 

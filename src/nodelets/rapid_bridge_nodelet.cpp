@@ -2,12 +2,16 @@
 // robot's state. Thin: validation, RAPID generation, RWS and EGM live in laam_core / laam_abb.
 //
 // Interfaces (docs/rapid_bridge.md):
-//   ~program            laam_correction/ToolPath in   a program request; kind "scan" = scan passes
+//   ~execute            laam_correction/ExecuteProgramAction  run one program (main interface):
+//                       goal ToolPath, feedback state/program/elapsed, result outcome; cancel =
+//                       stop + laser off; a goal while one runs is aborted, never queued
+//   ~program            laam_correction/ToolPath in   the same request without a result (compat)
 //   ~stop               std_srvs/Trigger            stop the running program, laser off
 //   /joint_states       sensor_msgs/JointState out  joint_1..6 + positioner_joint_1/2, rad (EGM)
 //   /laam/robot/state   laam_correction/RobotState  execution, laser, program, egm_ok, rws_ok,
 //                                                   last_event (outcome of every request)
 //   /clock              rosgraph_msgs/Clock          controller clock (only with ~publish_clock)
+#include <actionlib/server/action_server.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
@@ -16,12 +20,14 @@
 #include <std_srvs/Trigger.h>
 
 #include <atomic>
+#include <cmath>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <thread>
 
+#include "laam_correction/ExecuteProgramAction.h"
 #include "laam_correction/RobotState.h"
 #include "laam_correction/ToolPath.h"
 #include "laam_correction/egm_receiver.hpp"
@@ -30,28 +36,71 @@
 #include "laam_correction/rws_client.hpp"
 
 namespace laam_correction {
+namespace {
+
+// [x, y, z] parameter (unit in the caller's comment); the default when the parameter is absent.
+Eigen::Vector3d vectorParam(ros::NodeHandle& pnh, const std::string& name, const Eigen::Vector3d& fallback) {
+  std::vector<double> v;
+  if (!pnh.getParam(name, v)) return fallback;
+  if (v.size() != 3 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
+    throw std::invalid_argument("RapidBridge: ~" + name + " needs 3 finite numbers [x, y, z]");
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+// Unit quaternion parameter in ROS order [x, y, z, w]; normalised, a zero quaternion is refused.
+Eigen::Quaterniond quaternionParam(ros::NodeHandle& pnh, const std::string& name,
+                                   const Eigen::Quaterniond& fallback) {
+  std::vector<double> v;
+  if (!pnh.getParam(name, v)) return fallback;
+  const double n = v.size() == 4 ? std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]) : 0.0;
+  if (v.size() != 4 || !std::isfinite(n) || n < 1e-6)
+    throw std::invalid_argument("RapidBridge: ~" + name + " needs a non-zero quaternion [x, y, z, w]");
+  return Eigen::Quaterniond(v[3] / n, v[0] / n, v[1] / n, v[2] / n);
+}
+
+}  // namespace
 
 class RapidBridgeNodelet : public nodelet::Nodelet {
  public:
   ~RapidBridgeNodelet() override;
 
  private:
+  using ExecuteServer = actionlib::ActionServer<laam_correction::ExecuteProgramAction>;
+  using GoalHandle = ExecuteServer::GoalHandle;
+
   struct Job {
     std::string kind;
     std::vector<laam::RapidModule> modules;
     std::size_t tracks = 0;
+    std::optional<GoalHandle> goal;  // set for ~execute goals, empty for ~program requests
+    bool cancelled = false;          // the goal was cancelled before the worker started it
+  };
+  // How a request ended (RobotState.last_event and the action result).
+  struct Outcome {
+    std::string text;
+    bool error = false;      // a fault, a controller error or not started
+    bool finished = false;   // the program ran to its end by itself
+    bool laser_off = false;  // the controller reported the laser output 0 afterwards
   };
 
   void onInit() override;
   void loadParameters(ros::NodeHandle& pnh);
+  // Validates a request and generates its RAPID; returns the rejection reason ("" = accepted).
+  std::string prepareJob(const laam_correction::ToolPath& msg, Job* job);
+  // Hands a prepared job to the worker; returns "" or the name of the program still running.
+  std::string enqueue(Job&& job);
+  static std::string requestLabel(const laam_correction::ToolPath& msg);
   void programCallback(const laam_correction::ToolPath::ConstPtr& msg);
+  void goalCallback(GoalHandle goal);
+  void cancelCallback(GoalHandle goal);
   bool stopService(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   void egmLoop();
   void workerLoop();
-  void runJob(const Job& job);
+  Outcome runJob(const Job& job);
+  void feedback(const std::string& state);
   // Laser (and scan trigger) off, program stopped; retries while the link is down, up to
   // fault_retry_time. Returns a sentence saying what was achieved.
-  std::string safeStop(const std::string& why);
+  std::string safeStop(const std::string& why, bool* laser_off_confirmed);
   bool laserOff(std::string* error);
   void refreshStatus(bool with_panel);
   void event(const std::string& text, bool error = false);
@@ -70,6 +119,9 @@ class RapidBridgeNodelet : public nodelet::Nodelet {
   double start_grace_ = 1.0;       // s (wall), "stopped" this long after start = finished
   double fault_retry_time_ = 5.0;  // s (wall), keep trying to stop / switch off after a fault
   double max_program_duration_ = 0.0;  // s (wall), 0 = no limit
+  double feedback_period_ = 0.1;   // s (wall), action feedback while a program runs
+  bool laser_state_from_egm_ = false;
+  int egm_laser_signal_ = 0;
   bool publish_clock_ = false;
   bool stamp_with_controller_time_ = false;
   std::vector<std::string> joint_names_;
@@ -81,6 +133,7 @@ class RapidBridgeNodelet : public nodelet::Nodelet {
   ros::ServiceServer stop_srv_;
   ros::Publisher joint_pub_, state_pub_, clock_pub_;
   ros::WallTimer state_timer_;
+  std::unique_ptr<ExecuteServer> action_server_;
 
   std::unique_ptr<laam::RwsClient> rws_;
   std::unique_ptr<laam::EgmReceiver> egm_;
@@ -88,10 +141,15 @@ class RapidBridgeNodelet : public nodelet::Nodelet {
   std::atomic<bool> shutdown_{false};
   std::atomic<bool> stop_requested_{false};
 
+  // Lock order: actionlib's server lock (held around goal / cancel callbacks) before mutex_;
+  // goal handles are therefore never used while mutex_ is held.
   std::mutex mutex_;  // guards everything below
   std::condition_variable job_cv_, done_cv_;
   std::optional<Job> pending_;
   bool busy_ = false;
+  std::optional<GoalHandle> current_goal_;  // goal of the running job
+  bool cancel_requested_ = false;           // the running goal was cancelled
+  ros::Time job_started_;                   // ROS time the running job was taken up
   std::size_t jobs_done_ = 0;
   std::string last_stop_result_;
   laam_correction::RobotState state_;
@@ -131,6 +189,12 @@ void RapidBridgeNodelet::onInit() {
   });
   program_sub_ = pnh.subscribe("program", 2, &RapidBridgeNodelet::programCallback, this);
   stop_srv_ = pnh.advertiseService("stop", &RapidBridgeNodelet::stopService, this);
+  // ActionServer (not SimpleActionServer): goal and cancel callbacks only hand work to the
+  // worker thread, so the nodelet's callback queue never blocks on a running program.
+  action_server_ = std::make_unique<ExecuteServer>(
+      pnh, "execute", [this](GoalHandle g) { goalCallback(g); },
+      [this](GoalHandle g) { cancelCallback(g); }, /*auto_start=*/false);
+  action_server_->start();
 }
 
 void RapidBridgeNodelet::loadParameters(ros::NodeHandle& pnh) {
@@ -155,6 +219,12 @@ void RapidBridgeNodelet::loadParameters(ros::NodeHandle& pnh) {
   pnh.param("start_grace", start_grace_, 1.0);             // s (wall)
   pnh.param("fault_retry_time", fault_retry_time_, 5.0);   // s (wall)
   pnh.param("max_program_duration", max_program_duration_, 0.0);  // s (wall), 0 = none
+  pnh.param("feedback_period", feedback_period_, 0.1);              // s (wall), action feedback
+  // Simulation: take RobotState.laser_on from the EGM test signals the controller emulator sends
+  // (its outputs at the EGM rate, stamped with the controller clock) instead of RWS polling, which
+  // is 0.2 s of controller time late at time scale 10. Never on a real IRC5.
+  pnh.param("laser_state_from_egm", laser_state_from_egm_, false);
+  pnh.param("egm_laser_signal", egm_laser_signal_, 0);  // index into EgmRobot.testSignals
   // Time.
   pnh.param("publish_clock", publish_clock_, false);
   pnh.param("stamp_with_controller_time", stamp_with_controller_time_, publish_clock_);
@@ -183,6 +253,28 @@ void RapidBridgeNodelet::loadParameters(ros::NodeHandle& pnh) {
   pnh.param<std::string>("laser_output", print_options_.laser_output, "doLaserOn");
   pnh.param<std::string>("scan_trigger_output", scan_options_.scan_trigger_output, "doScanTrigger");
   pnh.param("scan_speed", scan_options_.scan_speed, scan_options_.scan_speed);  // m/s
+  // Tool and work object of the generated RAPID (docs/rapid_bridge.md, config/bridge.yaml). ABB
+  // conventions: positions in ABB's tool0 (z = flange normal; the URDF's tool0 has x there),
+  // quaternions [x, y, z, w] (ROS order; written to RAPID as [w, x, y, z]).
+  print_options_.tool.head_offset = vectorParam(pnh, "tool_offset", print_options_.tool.head_offset);  // m
+  pnh.param("tool_standoff", print_options_.tool.standoff, print_options_.tool.standoff);              // m
+  print_options_.tool.orientation = quaternionParam(pnh, "tool_orientation", print_options_.tool.orientation);
+  scan_options_.tool.head_offset = vectorParam(pnh, "scanner_tool_offset", scan_options_.tool.head_offset);  // m
+  scan_options_.tool.orientation =
+      quaternionParam(pnh, "scanner_tool_orientation", scan_options_.tool.orientation);
+  // One payload on the flange (head + scanner): the same load in both tooldata.
+  pnh.param("tool_mass", print_options_.tool.mass, print_options_.tool.mass);  // kg
+  print_options_.tool.centre_of_gravity =
+      vectorParam(pnh, "tool_cog", print_options_.tool.centre_of_gravity);  // m, ABB tool0
+  print_options_.tool.inertia = vectorParam(pnh, "tool_inertia", print_options_.tool.inertia);  // kg m^2
+  scan_options_.tool.mass = print_options_.tool.mass;
+  scan_options_.tool.centre_of_gravity = print_options_.tool.centre_of_gravity;
+  scan_options_.tool.inertia = print_options_.tool.inertia;
+  print_options_.wobj.oframe.position = vectorParam(pnh, "wobj_oframe", print_options_.wobj.oframe.position);  // m
+  print_options_.wobj.oframe.orientation =
+      quaternionParam(pnh, "wobj_oframe_orientation", print_options_.wobj.oframe.orientation);
+  pnh.param<std::string>("wobj_ufmec", print_options_.wobj.ufmec, print_options_.wobj.ufmec);  // mech. unit
+  scan_options_.wobj = print_options_.wobj;
   scan_options_.travel_speed = print_options_.travel_speed;
   scan_options_.approach_height = print_options_.approach_height;
   scan_options_.retract_height = print_options_.retract_height;
@@ -201,13 +293,27 @@ RapidBridgeNodelet::~RapidBridgeNodelet() {
   stop_requested_ = true;
   shutdown_ = true;
   job_cv_.notify_all();
-  // The worker sees shutdown_, stops the program and switches the laser off itself.
+  // The worker sees shutdown_, stops the program and switches the laser off itself, and ends
+  // the running goal (aborted, with the outcome) and a pending one.
   if (worker_thread_.joinable()) worker_thread_.join();
   if (!was_busy && rws_) {
     std::string error;
     laserOff(&error);  // also when idle: never leave the cell with the beam on
   }
   if (egm_thread_.joinable()) egm_thread_.join();
+  std::optional<GoalHandle> goal;
+  std::optional<Job> job;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    goal = std::move(current_goal_);
+    job = std::move(pending_);
+    current_goal_.reset();
+    pending_.reset();
+  }
+  // Destroyed outside mutex_: the last handle of a goal takes actionlib's lock (lock order).
+  goal.reset();
+  job.reset();
+  action_server_.reset();  // after the goal handles: they refer to the server
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -283,6 +389,17 @@ void RapidBridgeNodelet::egmLoop() {
         NODELET_WARN_THROTTLE(5.0, "RapidBridge: controller clock went backwards; /clock held");
       }
     }
+    if (laser_state_from_egm_ && egm_laser_signal_ >= 0 &&
+        static_cast<std::size_t>(egm_laser_signal_) < s->test_signals.size()) {
+      const bool laser = s->test_signals[egm_laser_signal_] > 0.5;
+      bool changed = false;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        changed = state_.laser_on != laser;
+        state_.laser_on = laser;
+      }
+      if (changed) publishState();  // stamped with this message's controller time
+    }
     auto js = boost::make_shared<sensor_msgs::JointState>();
     js->header.stamp = stamp_with_controller_time_ && s->has_clock ? controller_time : ros::Time::now();
     const std::size_t n = std::min(joint_names_.size(), s->joints.size() + s->external_joints.size());
@@ -295,10 +412,15 @@ void RapidBridgeNodelet::egmLoop() {
 
 // ---------------------------------------------------------------------------------------------
 
-void RapidBridgeNodelet::programCallback(const laam_correction::ToolPath::ConstPtr& msg) {
+std::string RapidBridgeNodelet::requestLabel(const laam_correction::ToolPath& msg) {
+  return "program request (" + (msg.kind.empty() ? std::string("?") : msg.kind) + ", cycle " +
+         std::to_string(msg.cycle) + ", " + std::to_string(msg.segments.size()) + " segments)";
+}
+
+std::string RapidBridgeNodelet::prepareJob(const laam_correction::ToolPath& msg, Job* job) {
   laam::ToolPath path;
-  path.segments.reserve(msg->segments.size());
-  for (const auto& s : msg->segments) {
+  path.segments.reserve(msg.segments.size());
+  for (const auto& s : msg.segments) {
     laam::ToolSegment t;
     t.start = laam::Point3(s.start.x, s.start.y, s.start.z);
     t.end = laam::Point3(s.end.x, s.end.y, s.end.z);
@@ -307,62 +429,90 @@ void RapidBridgeNodelet::programCallback(const laam_correction::ToolPath::ConstP
     t.speed = s.speed;
     path.segments.push_back(t);
   }
-  const std::string label = "program request (" + (msg->kind.empty() ? std::string("?") : msg->kind) +
-                            ", cycle " + std::to_string(msg->cycle) + ", " +
-                            std::to_string(msg->segments.size()) + " segments)";
-  auto reject = [&](const std::string& reason) { event("rejected " + label + ": " + reason, true); };
-
-  if (!msg->header.frame_id.empty() && msg->header.frame_id != "workpiece") {
-    reject("frame '" + msg->header.frame_id + "' is not 'workpiece'");
-    return;
-  }
-  Job job;
-  job.kind = msg->kind;
-  laam::ValidationResult r;
-  const bool scan = msg->kind == "scan";
-  if (!scan && msg->kind != "nominal" && msg->kind != "correction") {
-    reject("kind must be nominal, correction or scan");
-    return;
-  }
-  r = scan ? laam::validateScanPath(path, scan_options_.scan_speed, limits_)
-           : laam::validatePrintPath(path, limits_);
+  if (!msg.header.frame_id.empty() && msg.header.frame_id != "workpiece")
+    return "frame '" + msg.header.frame_id + "' is not 'workpiece'";
+  job->kind = msg.kind;
+  const bool scan = msg.kind == "scan";
+  if (!scan && msg.kind != "nominal" && msg.kind != "correction")
+    return "kind must be nominal, correction or scan";
+  laam::ValidationResult r = scan ? laam::validateScanPath(path, scan_options_.scan_speed, limits_)
+                                  : laam::validatePrintPath(path, limits_);
   if (r) r = laam::validateApproachRetract(path, print_options_.approach_height,
                                            print_options_.retract_height, limits_);
-  if (!r) {
-    reject(r.reason);
-    return;
-  }
+  if (!r) return r.reason;
   try {
     if (scan) {
       std::vector<laam::ScanPass> passes;
       for (const auto& s : path.segments) passes.push_back({s.start, s.end});
-      job.modules = laam::generateRapidScanProgram(passes, scan_options_);
-      job.tracks = 0;
+      job->modules = laam::generateRapidScanProgram(passes, scan_options_);
+      job->tracks = 0;
     } else {
-      job.modules = laam::generateRapidPrintProgram(path, print_options_);
-      job.tracks = laam::countDepositionTracks(path);
+      job->modules = laam::generateRapidPrintProgram(path, print_options_);
+      job->tracks = laam::countDepositionTracks(path);
     }
   } catch (const std::exception& e) {
-    reject(std::string("RAPID generation failed: ") + e.what());
-    return;
+    return std::string("RAPID generation failed: ") + e.what();
   }
-  r = laam::validateRapidLaserSwitching(job.modules, print_options_.laser_output, job.tracks);
-  if (!r) {
-    reject(r.reason);
-    return;
-  }
-  std::string running;
+  r = laam::validateRapidLaserSwitching(job->modules, print_options_.laser_output, job->tracks);
+  return r ? std::string() : r.reason;
+}
+
+std::string RapidBridgeNodelet::enqueue(Job&& job) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     // One program at a time: queueing would run a path planned for an older part state.
-    if (busy_ || pending_)
-      running = state_.program.empty() ? "a program" : state_.program;
-    else
-      pending_ = std::move(job);
+    if (busy_ || pending_) return state_.program.empty() ? "a program" : state_.program;
+    pending_ = std::move(job);
   }
-  if (!running.empty()) {
-    reject(running + " is still running");
-    return;
+  job_cv_.notify_all();
+  return {};
+}
+
+void RapidBridgeNodelet::programCallback(const laam_correction::ToolPath::ConstPtr& msg) {
+  Job job;
+  std::string reason = prepareJob(*msg, &job);
+  if (reason.empty()) {
+    const std::string running = enqueue(std::move(job));
+    if (!running.empty()) reason = running + " is still running";
+  }
+  if (!reason.empty()) event("rejected " + requestLabel(*msg) + ": " + reason, true);
+}
+
+void RapidBridgeNodelet::goalCallback(GoalHandle goal) {
+  const auto request = goal.getGoal();
+  goal.setAccepted("validating");
+  laam_correction::ExecuteProgramFeedback fb;
+  fb.state = "validating";
+  goal.publishFeedback(fb);
+  Job job;
+  std::string reason = shutdown_ ? std::string("the bridge is shutting down") : prepareJob(request->path, &job);
+  if (reason.empty()) {
+    job.goal = goal;
+    const std::string running = enqueue(std::move(job));
+    if (!running.empty()) reason = running + " is still running";
+  }
+  if (reason.empty()) return;  // the worker ends the goal
+  // Rejected: nothing was sent to the controller for it.
+  const std::string text = "rejected " + requestLabel(request->path) + ": " + reason;
+  event(text, true);
+  laam_correction::ExecuteProgramResult result;
+  result.success = false;
+  result.message = text;
+  result.laser_off_confirmed = false;  // nothing ran; the controller was not asked
+  goal.setAborted(result, text);
+}
+
+void RapidBridgeNodelet::cancelCallback(GoalHandle goal) {
+  // Only flags here (this runs on the nodelet's callback queue); the worker stops the program,
+  // switches the laser off and ends the goal as preempted with the outcome.
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (pending_ && pending_->goal && *pending_->goal == goal) {
+      pending_->cancelled = true;
+    } else if (busy_ && current_goal_ && *current_goal_ == goal) {
+      cancel_requested_ = true;
+      stop_requested_ = true;
+    }
   }
   job_cv_.notify_all();
 }
@@ -377,14 +527,22 @@ bool RapidBridgeNodelet::stopService(std_srvs::Trigger::Request&, std_srvs::Trig
     event("stop requested while idle: " + res.message, !res.success);
     return true;
   }
-  pending_.reset();
   if (!busy_) {  // the request had not started yet: nothing was sent for it
+    std::optional<Job> job = std::move(pending_);
+    pending_.reset();
     lock.unlock();
     std::string error;
     res.success = laserOff(&error);
     res.message = "pending program cancelled before start; laser output " +
                   std::string(res.success ? "off" : "off failed: " + error);
     event(res.message, !res.success);
+    if (job && job->goal) {
+      laam_correction::ExecuteProgramResult result;
+      result.message = "stop requested: " + res.message;
+      result.program = job->modules.empty() ? std::string() : job->modules.front().name;
+      result.laser_off_confirmed = res.success;
+      job->goal->setAborted(result, result.message);
+    }
     return true;
   }
   const std::size_t done_before = jobs_done_;
@@ -419,7 +577,7 @@ bool RapidBridgeNodelet::laserOff(std::string* error) {
   return ok;
 }
 
-std::string RapidBridgeNodelet::safeStop(const std::string& why) {
+std::string RapidBridgeNodelet::safeStop(const std::string& why, bool* laser_off_confirmed) {
   // Laser first (the beam is the hazard), then the program, then the laser again: a path
   // trigger may have fired between the first switch-off and the stop.
   const auto deadline = std::chrono::steady_clock::now() +
@@ -468,6 +626,7 @@ std::string RapidBridgeNodelet::safeStop(const std::string& why) {
   std::string result = why + ": program " + (confirmed ? "stopped" : "NOT confirmed stopped") +
                        ", laser off " + (laser_off ? "confirmed" : "NOT confirmed");
   if (!(confirmed && laser_off)) result += " (" + error + ")";
+  if (laser_off_confirmed) *laser_off_confirmed = laser_off;
   return result;
 }
 
@@ -512,28 +671,101 @@ void RapidBridgeNodelet::workerLoop() {
       }
       job = std::move(*pending_);
       pending_.reset();
-      busy_ = true;
-      stop_requested_ = false;
-      state_.program = job.modules.front().name;
+      if (!job.cancelled) {
+        busy_ = true;
+        stop_requested_ = false;
+        cancel_requested_ = false;
+        current_goal_ = job.goal;
+        job_started_ = ros::Time::now();
+        state_.program = job.modules.front().name;
+      }
     }
-    runJob(job);
-    {
+    const std::string program = job.modules.front().name;
+    const ros::Time started = ros::Time::now();
+    Outcome outcome;
+    bool cancelled = job.cancelled;
+    if (cancelled) {  // cancelled before it started: nothing was sent for it
+      std::string error;
+      outcome.laser_off = laserOff(&error);
+      outcome.text = "program " + program + " cancelled before start; laser output off " +
+                     (outcome.laser_off ? "confirmed" : "NOT confirmed (" + error + ")");
+      outcome.error = !outcome.laser_off;
+      event(outcome.text, outcome.error);
+    } else {
+      outcome = runJob(job);
       std::lock_guard<std::mutex> lock(mutex_);
+      cancelled = cancel_requested_;
       busy_ = false;
+      current_goal_.reset();
       ++jobs_done_;
     }
     done_cv_.notify_all();
+    if (job.goal) {  // never with mutex_ held (lock order, see mutex_)
+      laam_correction::ExecuteProgramResult result;
+      result.success = outcome.finished && outcome.laser_off && !outcome.error;
+      result.message = outcome.text;
+      result.program = program;
+      result.laser_off_confirmed = outcome.laser_off;
+      result.duration = std::max(0.0, (ros::Time::now() - started).toSec());
+      for (const auto& m : job.modules) {  // what the controller ran, for the build record
+        result.module_names.push_back(m.name);
+        result.module_texts.push_back(m.text);
+      }
+      if (result.success)
+        job.goal->setSucceeded(result, outcome.text);
+      else if (cancelled)
+        job.goal->setCanceled(result, outcome.text);
+      else
+        job.goal->setAborted(result, outcome.text);
+    }
+  }
+  // Shutdown: a goal that never started ends too (the running one ended in runJob above).
+  std::optional<Job> job;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    job = std::move(pending_);
+    pending_.reset();
+  }
+  if (job && job->goal) {
+    laam_correction::ExecuteProgramResult result;
+    result.message = "program " + job->modules.front().name + " not started: ROS shutdown";
+    result.program = job->modules.front().name;
+    job->goal->setAborted(result, result.message);
   }
 }
 
-void RapidBridgeNodelet::runJob(const Job& job) {
+void RapidBridgeNodelet::feedback(const std::string& state) {
+  std::optional<GoalHandle> goal;
+  laam_correction::ExecuteProgramFeedback fb;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    goal = current_goal_;
+    fb.program = state_.program;
+    fb.elapsed = std::max(0.0, (ros::Time::now() - job_started_).toSec());
+  }
+  fb.state = state;
+  if (goal) goal->publishFeedback(fb);
+}
+
+RapidBridgeNodelet::Outcome RapidBridgeNodelet::runJob(const Job& job) {
   const std::string program = job.modules.front().name;
+  Outcome out;
   auto finish = [&](const std::string& text, bool error) {
+    out.text = text;
+    out.error = error;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       last_stop_result_ = text;
     }
     event(text, error);
+    return out;
+  };
+  // Not started: outputs off anyway, so that the result can say the laser is off.
+  auto notStarted = [&](std::string text) {
+    std::string off_error;
+    out.laser_off = laserOff(&off_error);
+    if (!out.laser_off) text += "; laser off NOT confirmed (" + off_error + ")";
+    return finish(text, true);
   };
   // Before anything is sent: the controller must be able to run it.
   bool egm_alive = false;
@@ -541,21 +773,18 @@ void RapidBridgeNodelet::runJob(const Job& job) {
     std::lock_guard<std::mutex> lock(mutex_);
     egm_alive = egm_alive_;
   }
-  if (require_egm_ && !egm_alive) {
-    finish("program " + program + " not started: no EGM stream (joint states) from the controller", true);
-    return;
-  }
+  if (require_egm_ && !egm_alive)
+    return notStarted("program " + program + " not started: no EGM stream (joint states) from the controller");
   std::vector<std::string> loaded;  // modules loaded so far (unloaded again on failure)
   int elog_before = -1;
   try {
     if (require_motors_on_) {
       const std::string ctrl = rws_->controllerState();
-      if (ctrl != "motoron") {
-        finish("program " + program + " not started: controller state is " + ctrl + ", not motoron", true);
-        return;
-      }
+      if (ctrl != "motoron")
+        return notStarted("program " + program + " not started: controller state is " + ctrl + ", not motoron");
     }
     for (const auto& e : rws_->eventLog(0)) elog_before = std::max(elog_before, e.sequence);
+    feedback("uploading");
     event("uploading " + program + " (" + std::to_string(job.modules.size()) + " module(s), " +
           std::to_string(job.tracks) + " laser track(s))");
     for (const auto& m : job.modules) rws_->uploadFile(m.name + ".mod", m.text);
@@ -589,7 +818,7 @@ void RapidBridgeNodelet::runJob(const Job& job) {
     } catch (...) {
     }
     std::string off_error;
-    laserOff(&off_error);
+    out.laser_off = laserOff(&off_error);
     if (!loaded.empty()) {
       try {
         rws_->requestMastership();
@@ -598,13 +827,16 @@ void RapidBridgeNodelet::runJob(const Job& job) {
       } catch (...) {
       }
     }
-    finish(text, true);
-    return;
+    if (!out.laser_off) text += "; laser off NOT confirmed (" + off_error + ")";
+    return finish(text, true);
   }
   event("running " + program);
+  feedback("running");
 
   // Supervise until the program stops by itself, is stopped, or a fault ends it.
   const auto started = std::chrono::steady_clock::now();
+  auto last_feedback = started;
+  const bool watch_scan = job.kind == "scan";
   bool seen_running = false;
   std::string fault;
   std::string outcome;
@@ -623,18 +855,25 @@ void RapidBridgeNodelet::runJob(const Job& job) {
       if (!egm_alive_) fault = "EGM stream lost (no EgmRobot for " + std::to_string(egm_timeout_) + " s)";
     }
     if (!fault.empty()) break;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - started).count();
     if (max_program_duration_ > 0.0 && elapsed > max_program_duration_) {
       fault = "program ran longer than max_program_duration";
       break;
     }
     std::string exec;
+    bool changed = false;
     try {
       exec = rws_->executionState();
-      const bool laser = rws_->digitalSignal(print_options_.laser_output);
+      const bool laser = rws_->digitalSignal(print_options_.laser_output);  // always: safety
+      // The scan trigger only in scan programs (one request less per poll in prints).
+      const bool scan = watch_scan && rws_->digitalSignal(scan_options_.scan_trigger_output);
       std::lock_guard<std::mutex> lock(mutex_);
+      const bool laser_polled = !laser_state_from_egm_;  // else the EGM loop owns laser_on
+      changed = state_.execution_state != exec || (laser_polled && state_.laser_on != laser) || state_.scan_trigger != scan;
       state_.execution_state = exec;
-      state_.laser_on = laser;
+      if (laser_polled) state_.laser_on = laser;
+      state_.scan_trigger = scan;
       state_.rws_ok = true;
     } catch (const laam::RwsError& e) {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -642,12 +881,19 @@ void RapidBridgeNodelet::runJob(const Job& job) {
       fault = std::string(e.connectionLost() ? "HTTP connection lost" : "RWS request failed") + ": " + e.what();
     }
     if (!fault.empty()) break;
+    // Output changes are published at once (not only at 10 Hz): they are what the cell watches.
+    if (changed) publishState();
+    if (std::chrono::duration<double>(now - last_feedback).count() >= feedback_period_) {
+      feedback("running");
+      last_feedback = now;
+    }
     if (exec == "running") seen_running = true;
     if (exec == "stopped" && (seen_running || elapsed > start_grace_)) break;
   }
 
   if (!fault.empty()) {
-    outcome = safeStop(fault);
+    feedback("stopping");
+    outcome = safeStop(fault, &out.laser_off);
   } else {
     // Stopped by itself: finished, or stopped by the controller (error, emergency stop).
     std::string error;
@@ -661,11 +907,12 @@ void RapidBridgeNodelet::runJob(const Job& job) {
       error = std::string("event log unreadable: ") + e.what();
     }
     std::string off_error;
-    const bool off = laserOff(&off_error);
+    out.laser_off = laserOff(&off_error);
     outcome = (error.empty() ? "program " + program + " finished" : "program " + program +
                                                                       " stopped by the controller: " + error) +
-              ", laser off " + (off ? "confirmed" : "NOT confirmed (" + off_error + ")");
+              ", laser off " + (out.laser_off ? "confirmed" : "NOT confirmed (" + off_error + ")");
     if (!error.empty()) fault = error;
+    out.finished = error.empty();
   }
   // Tidy up: unload (needs mastership); a failure here does not change the outcome.
   try {
@@ -676,7 +923,7 @@ void RapidBridgeNodelet::runJob(const Job& job) {
     outcome += "; unload failed: " + std::string(e.what());
   }
   refreshStatus(false);
-  finish(outcome, !fault.empty());
+  return finish(outcome, !fault.empty());
 }
 
 }  // namespace laam_correction

@@ -236,6 +236,7 @@ int ControllerEmulator::start() {
   server_->Put(".*", bindHandler("PUT"));
   server_->Delete(".*", bindHandler("DELETE"));
   server_->set_keep_alive_max_count(1000);
+  server_->set_tcp_nodelay(true);  // no Nagle delay on kept-alive replies (~45 ms each otherwise)
   if (options_.port == 0) {
     port_ = server_->bind_to_any_port(options_.bind_address);
   } else {
