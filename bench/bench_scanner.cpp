@@ -1,6 +1,6 @@
 // Google Benchmark of the scanCONTROL emulator's ray casting (docs/sensing_chain.md).
 // Target: 640 points x 2 kHz under one core, i.e. one profile in < 500 us.
-//   devel/lib/laam_correction/bench_scanner
+//   devel/lib/laam_correction/bench_scanner --benchmark_min_time=0.5
 #include <benchmark/benchmark.h>
 
 #include "laam_correction/deposition_twin.hpp"
@@ -58,6 +58,17 @@ void BM_ProfileFlatSubstrate(benchmark::State& state) {
   state.counters["profiles/s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ProfileFlatSubstrate)->Unit(benchmark::kMicrosecond);
+
+// The emulator makes a GridHeightField (z bounds and the max-height pyramid) for every height
+// map the twin publishes (5 Hz): the default 60 x 60 mm map at 0.1 mm, 601 x 601 cells.
+void BM_GridFieldFromTwinMap(benchmark::State& state) {
+  const HeightGrid g = makeHeightGrid(-0.03, 0.03, -0.03, 0.03, 1e-4);
+  for (auto _ : state) {
+    GridHeightField field(g);
+    benchmark::DoNotOptimize(field.maxZ());
+  }
+}
+BENCHMARK(BM_GridFieldFromTwinMap)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -1,7 +1,9 @@
-// scanCONTROL 2950-50 model: fan geometry, range, noise, ray casting, occlusion, seeded faults.
+// scanCONTROL 2950-50 model: fan geometry, range, noise, ray casting, occlusion, seeded faults,
+// the grid field's max pyramid and the empty-space skipping that uses it.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "laam_correction/scanner_model.hpp"
 
@@ -185,4 +187,92 @@ TEST(ScannerModel, SeededFaults) {
     if (a.status[i] == PointStatus::Dropout) EXPECT_TRUE(std::isinf(a.z[i]));
     if (a.status[i] == PointStatus::Valid) EXPECT_NEAR(a.z[i], 0.095, 1e-7);
   }
+}
+
+namespace {
+
+// A grid of a block with a rough top on a plate: walls for the occlusion, bumps for the march.
+HeightGrid roughBlock() {
+  HeightGrid g = makeHeightGrid(-0.03, 0.03, -0.03, 0.03, 1e-4, 0.0);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> bump(-2e-4, 2e-4);
+  for (int iy = 0; iy < g.height; ++iy)
+    for (int ix = 0; ix < g.width; ++ix) {
+      const double x = g.cellX(ix), y = g.cellY(iy);
+      if (std::abs(x) <= 0.015 && std::abs(y) <= 0.015)
+        g.at(ix, iy) = float(0.016 + 6e-4 * (x * x + y * y) / (0.015 * 0.015) + bump(rng));
+    }
+  return g;
+}
+
+// The same surface without a box bound: the ray caster cannot skip anything.
+class NoSkip : public HeightField {
+ public:
+  explicit NoSkip(const HeightField& f) : f_(f) {}
+  double height(double x, double y) const override { return f_.height(x, y); }
+  double minZ() const override { return f_.minZ(); }
+  double maxZ() const override { return f_.maxZ(); }
+
+ private:
+  const HeightField& f_;
+};
+
+}  // namespace
+
+TEST(GridHeightField, SamplesLikeTheGridAndBoundsEveryBox) {
+  const HeightGrid g = roughBlock();
+  const GridHeightField field(g);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> pos(-0.035, 0.035), len(0.0, 0.012);
+  for (int k = 0; k < 2000; ++k) {  // inside and outside the grid (clamped to the edge); rounding only
+    const double x = pos(rng), y = pos(rng);
+    EXPECT_NEAR(field.height(x, y), g.sample(x, y), 1e-15);
+  }
+  for (int k = 0; k < 300; ++k) {
+    const double x0 = pos(rng), y0 = pos(rng), x1 = x0 + len(rng), y1 = y0 + len(rng);
+    const double bound = field.maxZIn(x0, y0, x1, y1);
+    double truth = -1;
+    for (int a = 0; a <= 40; ++a)
+      for (int b = 0; b <= 40; ++b) truth = std::max(truth, g.sample(x0 + (x1 - x0) * a / 40, y0 + (y1 - y0) * b / 40));
+    EXPECT_GE(bound, truth - 1e-12);
+    EXPECT_LE(bound, field.maxZ());
+  }
+  // Beside the block the bound is the plate: that is what lets the march skip.
+  EXPECT_EQ(field.maxZIn(0.022, -0.002, 0.026, 0.002), 0.0);
+  EXPECT_EQ(field.maxZIn(-0.05, -0.05, -0.04, -0.04), 0.0);  // outside: the edge continues
+  EXPECT_NEAR(field.maxZIn(-0.001, -0.001, 0.001, 0.001), 0.016, 3e-4);
+  // Within one patch: exactly the max of its four nodes.
+  const int ix = 100, iy = 200;
+  const double m = std::max(std::max(g.at(ix, iy), g.at(ix + 1, iy)), std::max(g.at(ix, iy + 1), g.at(ix + 1, iy + 1)));
+  EXPECT_EQ(field.maxZIn(g.cellX(ix) + 2e-5, g.cellY(iy) + 2e-5, g.cellX(ix) + 8e-5, g.cellY(iy) + 8e-5), m);
+}
+
+TEST(ScannerModel, EmptySpaceSkippingChangesNoPoint) {
+  const HeightGrid g = roughBlock();
+  const GridHeightField field(g);
+  const NoSkip plain(field);
+  ScannerModel m(noiseless());
+  Profile a, b;
+  std::size_t occluded = 0, valid = 0;
+  for (int k = 0; k < 40; ++k) {
+    // Across the block and its walls, level and tilted, at several stand-offs.
+    Eigen::Isometry3d T = lookingDown(0.016 + 0.085 + 0.001 * (k % 7), 0.002 * (k % 5), -0.02 + 0.001 * k);
+    T.rotate(Eigen::AngleAxisd(0.02 * (k % 9) - 0.08, Eigen::Vector3d::UnitX()));
+    T.rotate(Eigen::AngleAxisd(0.03 * (k % 4) - 0.05, Eigen::Vector3d::UnitY()));
+    m.scanIdeal(field, T, a);
+    m.scanIdeal(plain, T, b);
+    ASSERT_EQ(a.status, b.status) << "pose " << k;
+    for (std::size_t i = 0; i < a.z.size(); ++i) {
+      if (!std::isfinite(b.z[i])) {
+        EXPECT_FALSE(std::isfinite(a.z[i]));
+        continue;
+      }
+      EXPECT_NEAR(a.z[i], b.z[i], 1e-8);
+      EXPECT_NEAR(a.x[i], b.x[i], 1e-8);
+    }
+    occluded += a.count(PointStatus::Occluded);
+    valid += a.count(PointStatus::Valid);
+  }
+  EXPECT_GT(occluded, 100u);  // the walls were in view
+  EXPECT_GT(valid, 20000u);
 }

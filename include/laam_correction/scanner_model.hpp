@@ -26,25 +26,37 @@ class HeightField {
   virtual double height(double x, double y) const = 0;  // m
   virtual double minZ() const = 0;                      // m, lower bound of height()
   virtual double maxZ() const = 0;                      // m, upper bound of height()
+  // m, an upper bound of height() over the box [x0, x1] x [y0, y1] (x0 <= x1, y0 <= y1); never
+  // below the true maximum. The ray caster skips every stretch of a ray that stays above it
+  // (empty-space skipping); the default, the global maxZ(), skips nothing inside the band.
+  virtual double maxZIn(double /*x0*/, double /*y0*/, double /*x1*/, double /*y1*/) const { return maxZ(); }
 };
 
 // A view of a row-major height grid (a HeightGrid or the data of a laam_correction/HeightMap
-// message, without copying); caches its z bounds at construction. The data must outlive it.
-class GridHeightField : public HeightField {
+// message, without copying); caches its z bounds and a max-height pyramid at construction (one
+// pass over the grid, a third more floats than it). The data must outlive it.
+class GridHeightField final : public HeightField {
  public:
   explicit GridHeightField(const HeightGrid& grid);
   GridHeightField(const float* z, int width, int height, double resolution, double origin_x, double origin_y);
-  double height(double x, double y) const override {
-    return sampleHeightGrid(z_, width_, height_, resolution_, origin_x_, origin_y_, x, y);
-  }
+  // Bilinear, clamped to the nearest edge outside: the same arithmetic as sampleHeightGrid(),
+  // defined where the ray caster can inline it.
+  double height(double x, double y) const override;
   double minZ() const override { return min_; }
   double maxZ() const override { return max_; }
+  // From the pyramid: the max over at most 2 x 2 cells of the coarsest level that covers the box.
+  double maxZIn(double x0, double y0, double x1, double y1) const override;
 
  private:
+  struct Level {
+    int width, height;       // cells; a level-L cell covers 2^L x 2^L bilinear patches
+    std::vector<float> max;  // m, max height over the cell
+  };
   const float* z_;
   int width_, height_;
-  double resolution_, origin_x_, origin_y_;
+  double resolution_, inv_resolution_, origin_x_, origin_y_;
   double min_, max_;
+  std::vector<Level> levels_;  // level 0 = one cell per bilinear patch (2 x 2 grid nodes)
 };
 
 // A plate at plate_z with a sphere of the given radius and centre on it (calibration target;
@@ -73,8 +85,9 @@ struct ScannerParams {
   double noise_sigma = 4e-6;         // m, 1-sigma z noise (reference resolution)
   double camera_y = 0.035;           // m, camera position in the sensor frame (triangulation base)
   double camera_z = 0.0;             // m
-  double march_step = 5e-4;          // m, ray-marching step (refined by bisection to < 1 um); the
-                                     // twin has no feature narrower than its 2 mm melt pool
+  double march_step = 5e-4;          // m, ray-marching step (refined by regula falsi to < 10 nm);
+                                     // the twin has no feature narrower than its 2 mm melt pool.
+                                     // Stretches above HeightField::maxZIn are skipped whole.
   double search_beyond = 0.030;      // m, rays are followed to z_end + this (out-of-range hits)
   bool out_of_range_as_invalid = true;  // true: like the sensor, report +inf out of range
   double spatter_probability = 0.0;  // per point: a powder particle in the fan above the surface
@@ -120,6 +133,8 @@ class ScannerModel {
 
  private:
   void cast(const HeightField& surface, const Eigen::Isometry3d& T, Profile& out, bool faults);
+  template <class Field>
+  void castWith(const Field& surface, const Eigen::Isometry3d& T, Profile& out, bool faults);
 
   ScannerParams params_;
   double slope_ = 0, z_apex_ = 0;

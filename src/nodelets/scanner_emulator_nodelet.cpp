@@ -90,6 +90,7 @@ class ScannerEmulatorNodelet : public nodelet::Nodelet {
     }
     std::lock_guard<std::mutex> lock(mutex_);
     map_ = msg;  // kept as is: the field views the message's data without copying
+    // (and builds its max-height pyramid for the ray march: ~1 ms for the default 601 x 601 map)
     field_.reset(new laam::GridHeightField(msg->data.data(), int(msg->width), int(msg->height), msg->resolution,
                                            msg->origin.x, msg->origin.y));
     map_offset_z_ = msg->origin.z;
