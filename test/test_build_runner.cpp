@@ -3,6 +3,7 @@
 // layer adds exactly one layer where its laser-on segments pass.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "laam_correction/build_runner.hpp"
@@ -33,7 +34,7 @@ class SaddleCell : public CellBackend {
           if (last == s.layer) continue;
           last = s.layer;
           const double u = p.x() / 0.015, v = p.y() / 0.015;
-          z_[iy * kN + ix] += 0.0005 * (nominal ? 1.0 + saddle_ * (u * u + v * v) : 1.0);
+          z_[iy * kN + ix] += 0.0005 * (nominal ? 1.0 + saddle_ * (u * u + v * v) : correction_gain);
         }
     }
   }
@@ -60,6 +61,7 @@ class SaddleCell : public CellBackend {
     return hi - lo;
   }
   int executions = 0, scans = 0, fail_on = -1;
+  double correction_gain = 1.0;  // layers of material a correction layer really adds
 
  private:
   static constexpr int kN = 100;  // 0.3 mm cells over the 30 mm section
@@ -146,4 +148,46 @@ TEST(BuildRunner, CancelStopsBetweenLayersAndFaultsPropagate) {
   BuildSpec bad = blockSpec(true);
   bad.layer_height = 0;
   EXPECT_THROW(runBuild(bad, cell), std::invalid_argument);
+}
+
+TEST(BuildRunner, ASecondRoundCorrectsWhatTheFirstLeft) {
+  // Correction layers that deposit only 40 % of a layer leave the dents half full.
+  SaddleCell one(0.25), two(0.25);
+  one.correction_gain = two.correction_gain = 0.4;
+  BuildSpec spec = blockSpec(true);
+  const BuildOutcome a = runBuild(spec, one);
+  spec.correction_rounds = 3;
+  const BuildOutcome b = runBuild(spec, two);
+  int extra_rounds = 0;
+  for (const auto& c : b.cycles) {
+    EXPECT_LE(c.correction_rounds, 3);
+    extra_rounds += std::max(0, c.correction_rounds - 1);
+  }
+  EXPECT_GT(extra_rounds, 0);
+  EXPECT_EQ(two.scans, static_cast<int>(b.cycles.size()) + extra_rounds +
+                           static_cast<int>(std::count_if(b.cycles.begin(), b.cycles.end(),
+                                                          [](const CycleRecord& c) { return c.corrected; })));
+  EXPECT_GT(b.correction_layers, a.correction_layers);
+  EXPECT_LT(two.peakToValley(), one.peakToValley());
+}
+
+TEST(BuildRunner, LastCycleFillsToTheTopAndKeepsThePeaksBelowIt) {
+  SaddleCell paper(0.25), strategy(0.25);  // same fakes: the records tell the difference
+  BuildSpec spec = blockSpec(true);
+  const BuildOutcome a = runBuild(spec, paper);
+  spec.final_fill_to_top = true;
+  spec.final_peaks_below_top = true;
+  const BuildOutcome b = runBuild(spec, strategy);
+  ASSERT_FALSE(b.cycles.empty());
+  const CycleRecord& last = b.cycles.back();
+  // The last cycle's planes end at the part's height.
+  ASSERT_TRUE(last.corrected);
+  EXPECT_NEAR(last.plan.layers.back().z_ref, spec.total_height, 1e-9);
+  // Its nominal layers were cut so that the saddle's rim does not pass the top (the paper's
+  // rule deposits past it: material that deposition can never take away).
+  EXPECT_LE(last.nominal_layers, a.cycles.back().nominal_layers);
+  EXPECT_LE(last.peak_before, spec.total_height + 1e-9);
+  EXPECT_GT(a.cycles.back().peak_before, spec.total_height);
+  EXPECT_LT(std::abs(b.final_height - spec.total_height), std::abs(a.final_height - spec.total_height));
+  EXPECT_NEAR(b.final_height, spec.total_height, 0.00025);
 }

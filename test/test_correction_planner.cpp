@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <limits>
@@ -223,4 +224,163 @@ TEST(CorrectionPlanner, EdgeMarginLeavesARolledEdgeOutOfDeltaH) {
   const CorrectionPlan plan = planCorrection(c, kSection, p);
   EXPECT_FALSE(plan.correct);
   EXPECT_LT(plan.delta_h, 0.0001);
+}
+
+namespace {
+
+// A cloud on a 0.2 mm grid over the 30 mm section with height z(x, y).
+template <class F>
+Cloud::Ptr gridCloud(F z) {
+  Cloud::Ptr c(new Cloud);
+  for (double y = -0.0149; y < 0.015; y += 0.0002)
+    for (double x = -0.0149; x < 0.015; x += 0.0002) c->push_back(pcl::PointXYZ(x, y, z(x, y)));
+  return c;
+}
+
+PlannerParams quietParams() {
+  PlannerParams p;
+  p.filter.outlier_mean_k = 0;
+  return p;
+}
+
+double distanceToBox(const Point2& p, double half) { return half - std::max(std::abs(p.x()), std::abs(p.y())); }
+
+}  // namespace
+
+TEST(CorrectionPlanner, BoundaryBandShrinksTheSectionAndItsHoles) {
+  EXPECT_TRUE(boundaryBand(kSection, 0.0).empty());
+  const auto shrunk = depositionRegion(kSection, boundaryBand(kSection, 0.001));
+  EXPECT_NEAR(area(shrunk), 0.028 * 0.028, 1e-12);
+  PolygonWithHoles holed = kSection;
+  Ring hole = makeRectangle(0, 0, 0.010, 0.010).outer;
+  std::reverse(hole.vertices.begin(), hole.vertices.end());
+  holed.holes.push_back(hole);
+  const auto shrunk_holed = depositionRegion(holed, boundaryBand(holed, 0.001));
+  EXPECT_NEAR(area(shrunk_holed), 0.028 * 0.028 - 0.012 * 0.012, 1e-12);
+}
+
+TEST(CorrectionPlanner, TrimTrackEndsPullsBackEveryTrackAndDropsShortOnes) {
+  ToolPath p;
+  auto seg = [&](double x0, double x1, bool on) {
+    ToolSegment s;
+    s.start = Point3(x0, 0, 0);
+    s.end = Point3(x1, 0, 0);
+    s.laser_on = on;
+    s.speed = on ? 0.02 : 0.05;
+    p.segments.push_back(s);
+  };
+  seg(0.000, 0.004, true);  // one 10 mm track in two collinear pieces
+  seg(0.004, 0.010, true);
+  seg(0.010, 0.012, false);
+  seg(0.012, 0.0135, true);  // a 1.5 mm track: shorter than 2 x 1 mm
+  trimTrackEnds(p, 0.001, 0.0, 0.05);
+  EXPECT_NEAR(p.laserOnLength(), 0.008, 1e-12);
+  EXPECT_NEAR(p.laserOnLength() + p.laserOffLength(), 0.0135, 1e-12) << "the path itself is unchanged";
+  for (std::size_t i = 1; i < p.segments.size(); ++i)
+    EXPECT_LT((p.segments[i].start - p.segments[i - 1].end).norm(), 1e-12) << "contiguous";
+  EXPECT_FALSE(p.segments.front().laser_on);
+  EXPECT_NEAR(p.segments.front().end.x(), 0.001, 1e-12);
+  EXPECT_DOUBLE_EQ(p.segments.front().speed, 0.05) << "cut-off parts are travel";
+  for (const auto& s : p.segments)
+    if (s.laser_on) {
+      EXPECT_GE(s.start.x(), 0.001 - 1e-12);
+      EXPECT_LE(s.end.x(), 0.009 + 1e-12);
+    }
+  // Minimum length: the 8 mm that remain of the long track are kept only if longer than it.
+  ToolPath q;
+  q.segments = {p.segments.begin(), p.segments.end()};
+  trimTrackEnds(q, 0.001, 0.007, 0.05);
+  EXPECT_DOUBLE_EQ(q.laserOnLength(), 0.0);
+}
+
+TEST(CorrectionPlanner, InterleavedPassesDepositTheSameTracksFarApart) {
+  const ZigzagGrid grid = zigzagGrid(ZigzagParams{0.001, 1.0, 150}, {0, 0}, {-0.0151, -0.0151}, {0.0151, 0.0151});
+  AssemblyParams ap;
+  const ToolPath one = assembleInterleaved(grid, {kSection}, ap, 1);
+  const ToolPath three = assembleInterleaved(grid, {kSection}, ap, 3);
+  EXPECT_NEAR(three.laserOnLength(), one.laserOnLength(), 1e-9);
+  std::vector<double> xs;
+  for (const auto& s : three.segments)
+    if (s.laser_on) xs.push_back(0.5 * (s.start.x() + s.end.x()));
+  ASSERT_GT(xs.size(), 20u);
+  int pass_changes = 0;
+  for (std::size_t i = 1; i < xs.size(); ++i) {
+    const double step = std::abs(xs[i] - xs[i - 1]);
+    if (step < 0.0029) ADD_FAILURE() << "consecutive tracks " << step * 1e3 << " mm apart";
+    if (xs[i] < xs[i - 1] - 0.005) ++pass_changes;
+  }
+  EXPECT_EQ(pass_changes, 2) << "three passes over the section";
+  for (std::size_t i = 1; i < three.segments.size(); ++i)
+    EXPECT_LT((three.segments[i].start - three.segments[i - 1].end).norm(), 1e-12);
+  EXPECT_THROW(assembleInterleaved(grid, {kSection}, ap, 0), std::invalid_argument);
+}
+
+TEST(CorrectionPlanner, AnchoredPlanesEndAtTheTopAndFillToTheNearestLayer) {
+  // Left half 15.2 mm, right half 15.3 mm; the part must end at 16 mm.
+  const auto cloud = gridCloud([](double x, double) { return x < 0 ? 0.0152 : 0.0153; });
+  PlannerParams p = quietParams();
+  p.max_top = 0.016;
+  const CorrectionPlan paper = planCorrection(*cloud, kSection, p);
+  EXPECT_FALSE(paper.correct) << "delta h = 0.1 mm < h: the paper does not correct";
+  p.anchor_top = true;
+  p.fill_to_nearest = true;
+  const CorrectionPlan plan = planCorrection(*cloud, kSection, p);
+  EXPECT_TRUE(plan.correct);
+  ASSERT_EQ(plan.layers.size(), 2u);  // round(0.8 mm / 0.5 mm)
+  EXPECT_NEAR(plan.layers[1].z_ref, 0.016, 1e-12) << "the last plane is the part's top";
+  EXPECT_NEAR(plan.layers[0].z_ref, 0.0155, 1e-12);
+  // Layer 1 (plane 15.5): the right half is within h/2 of it, the left more than h/2 below.
+  EXPECT_EQ(laam_test::regionSide(plan.layers[0].region, {-0.007, 0}), Side::Inside);
+  EXPECT_EQ(laam_test::regionSide(plan.layers[0].region, {0.007, 0}), Side::Outside);
+  // Layer 2 (plane 16): both halves are at least h/2 below.
+  EXPECT_EQ(laam_test::regionSide(plan.layers[1].region, {-0.007, 0}), Side::Inside);
+  EXPECT_EQ(laam_test::regionSide(plan.layers[1].region, {0.007, 0}), Side::Inside);
+  // Without the nearest rule, 0.2 mm below a plane is enough to be filled.
+  p.fill_to_nearest = false;
+  const CorrectionPlan ceil_plan = planCorrection(*cloud, kSection, p);
+  ASSERT_EQ(ceil_plan.layers.size(), 2u);
+  EXPECT_EQ(laam_test::regionSide(ceil_plan.layers[0].region, {0.007, 0}), Side::Inside);
+  // Already within half a layer of the top: nothing to do.
+  const auto at_top = gridCloud([](double, double) { return 0.0158; });
+  p.fill_to_nearest = true;
+  EXPECT_FALSE(planCorrection(*at_top, kSection, p).correct);
+}
+
+TEST(CorrectionPlanner, RegionInsetAndAlternateHatchShapeTheTracks) {
+  // A dent in the middle-left, deeper than three layers.
+  const auto cloud = gridCloud([](double x, double y) {
+    const double r2 = (x + 0.004) * (x + 0.004) + y * y;
+    return 0.010 - 0.0018 * std::exp(-r2 / (2 * 0.006 * 0.006));
+  });
+  PlannerParams p = quietParams();
+  p.region_inset = 0.001;
+  p.alternate_hatch = true;
+  const CorrectionPlan plan = planCorrection(*cloud, kSection, p);
+  ASSERT_GE(plan.layers.size(), 2u);
+  for (const auto& l : plan.layers) {
+    EXPECT_LE(l.region_area, 0.028 * 0.028 + 1e-12);
+    for (const auto& s : l.toolpath.segments) {
+      if (!s.laser_on) continue;
+      EXPECT_GE(distanceToBox(s.start.head<2>(), 0.015), 0.001 - 1e-9);
+      EXPECT_GE(distanceToBox(s.end.head<2>(), 0.015), 0.001 - 1e-9);
+    }
+  }
+  auto direction = [](const LayerPlan& l) {
+    for (const auto& s : l.toolpath.segments)
+      if (s.laser_on) return Point2((s.end - s.start).head<2>().normalized().cwiseAbs());
+    return Point2(Point2::Zero());
+  };
+  EXPECT_GT(direction(plan.layers[0]).y(), 0.99) << "layer 0 on (dx, dy): along y";
+  EXPECT_GT(direction(plan.layers[1]).x(), 0.99) << "layer 1 on (dy, dx): along x";
+}
+
+TEST(CorrectionPlanner, StrategyParametersAreValidated) {
+  const auto cloud = gridCloud([](double x, double) { return x < 0 ? 0.0 : 0.002; });
+  for (int which = 0; which < 3; ++which) {
+    PlannerParams p = quietParams();
+    if (which == 0) p.track_stride = 0;
+    if (which == 1) p.end_trim = -1e-3;
+    if (which == 2) p.region_inset = -1e-3;
+    EXPECT_THROW(planCorrection(*cloud, kSection, p), PlanningError) << which;
+  }
 }

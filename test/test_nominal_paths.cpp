@@ -123,3 +123,28 @@ TEST(NominalPaths, LShapeAndBadParams) {
   np.hatch_angles_rad.clear();
   EXPECT_THROW(laam::nominalLayer(l, 0, np), std::invalid_argument);
 }
+
+TEST(NominalPaths, EdgeInsetKeepsTracksOffTheWallAndStrideKeepsTheTracks) {
+  const std::vector<laam::PolygonWithHoles> section = {laam::makeRectangle(0, 0, 0.030, 0.030)};
+  NominalPathParams np;
+  const ToolPath plain = laam::nominalLayerPath(section, 0.0, 0, 0.0, np);
+  np.edge_inset = 0.0005;
+  const ToolPath inset = laam::nominalLayerPath(section, 0.0, 0, 0.0, np);
+  for (const auto& s : inset.segments) {
+    if (!s.laser_on) continue;
+    for (const auto& q : {s.start, s.end}) EXPECT_LE(std::max(std::abs(q.x()), std::abs(q.y())), 0.0145 + 1e-9);
+  }
+  // 29 full lines (x = -14 .. 14 mm) trimmed by 0.5 mm at each end; the half line on x = +-15 mm
+  // along the wall is gone.
+  EXPECT_NEAR(inset.laserOnLength(), 29 * 0.029, 2e-4);
+  EXPECT_GT(plain.laserOnLength(), inset.laserOnLength() + 0.015);
+  np.edge_inset = 0.0;
+  np.track_stride = 3;
+  const ToolPath strided = laam::nominalLayerPath(section, 0.0, 0, 0.0, np);
+  EXPECT_NEAR(strided.laserOnLength(), plain.laserOnLength(), 1e-9);
+  np.track_stride = 0;
+  EXPECT_THROW(laam::nominalLayerPath(section, 0.0, 0, 0.0, np), std::invalid_argument);
+  np.track_stride = 1;
+  np.edge_inset = -1e-3;
+  EXPECT_THROW(laam::nominalLayerPath(section, 0.0, 0, 0.0, np), std::invalid_argument);
+}

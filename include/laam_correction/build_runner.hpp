@@ -42,6 +42,16 @@ struct BuildSpec {
   bool correction = true;         // false: the open-loop baseline, n_i fixed at H_n / h
   bool measure_after_correction = true;  // scan again after correcting to measure H_a,i
   PlannerParams planner;          // correction planner (paper's defaults)
+  int correction_rounds = 1;      // plan and correct at most this often per cycle: after a
+                                  // correction the part is scanned again (measure_after_correction)
+                                  // and corrected again while the planner still asks for it
+  bool final_fill_to_top = false; // last cycle: the correction planes end at the part's final
+                                  // height and round to the nearest layer (PlannerParams::anchor_top,
+                                  // fill_to_nearest) instead of filling to the highest bump
+  bool final_peaks_below_top = false;  // last cycle: deposit only as many nominal layers as keep
+                                  // the highest point (growing at the rate measured in the cycle
+                                  // before) at or below the final height; correction fills the rest
+                                  // (bumps above the top cannot be removed by deposition)
   NominalPathParams nominal;      // nominal hatch (Table 1)
   int max_cycles = 100;
 };
@@ -57,6 +67,9 @@ struct CycleRecord {
   double plan_time_per_layer = 0.0;  // s, steps 2-8 per correction layer
   double height_after = 0.0;      // m, H_a,i (mean measured height inside the section)
   double delta_h_after = 0.0;     // m, peak-to-valley after correction (when measured)
+  double peak_before = 0.0;       // m, highest point before correction
+  double peak_after = 0.0;        // m, highest point after correction (when measured)
+  int correction_rounds = 0;      // plan-correct-measure rounds run in this cycle
   double height_error = 0.0;      // m, Delta H_i = i H_n - H_a,i
   int next_layers = 0;            // n_{i+1}
   CorrectionPlan plan;            // the plan made on this cycle's scan

@@ -18,6 +18,7 @@
 #include "laam_correction/concave_hull.hpp"
 #include "laam_correction/dbscan.hpp"
 #include "laam_correction/toolpath.hpp"
+#include "laam_correction/toolpath_assembly.hpp"
 #include "laam_correction/zigzag.hpp"
 
 namespace laam {
@@ -42,7 +43,47 @@ struct PlannerParams {
                                  // that deposition can fill); 0 = the paper's statistics
   double max_top = std::numeric_limits<double>::infinity();  // m: never plan a layer whose
                                  // top (z_ref) lies above this, e.g. the part's final height
+  double region_inset = 0.0;     // m: the deposition region keeps this far from the cross-section
+                                 // boundary. A correction track that runs into a wall ends there
+                                 // with its end dwell half beside the part (material outside the
+                                 // walls) and raises the rim the nominal layers already overbuild;
+                                 // 0 = the paper's region (up to the theoretical boundary)
+  double end_trim = 0.0;         // m: every correction track (maximal laser-on run) starts and ends
+                                 // this far inside its piece. The robot stops at a track's fine
+                                 // points with the melt pool still there, so a track end leaves a
+                                 // bump about one beam radius wide; pulled back by about that it
+                                 // fills its own dent instead of the bulge next to it. Tracks
+                                 // shorter than 2 end_trim + min_on_length are dropped. 0 = the paper
+  bool fill_to_nearest = false;  // false (paper): layer k fills every point below z_ref(k), so a
+                                 // point ends between the top plane and one layer above it (on
+                                 // average h/2 too high). true: only points more than h/2 below
+                                 // z_ref(k), so every point ends within h/2 of the top plane
+  bool anchor_top = false;       // false (paper): planes z_min + k h up to the highest point.
+                                 // true (with a finite max_top): the planes end exactly at max_top,
+                                 // z_ref(k) = max_top - (K - k) h with K = round((max_top - z_min) / h):
+                                 // the part's last cycle is filled to its final height, not to its
+                                 // highest bump; correct = K > 0
+  int track_stride = 1;          // 1 (paper): the lines of a layer are deposited in order, each
+                                 // next to the one before (zigzag). s > 1: in s passes, every s-th
+                                 // line per pass, so a track's neighbours were deposited a pass
+                                 // earlier and the heat of the last track has gone: a small
+                                 // correction region is not overfilled by heat accumulation
+  bool alternate_hatch = false;  // false (paper): every correction layer on the zigzag (dx, dy).
+                                 // true: odd layers on (dy, dx), the perpendicular hatch, so the
+                                 // track ends (where the robot stops) of consecutive layers do not
+                                 // stack on the same edge of the region
 };
+
+// assembleToolPath in `stride` passes: pass r takes the grid's lines r, r + stride, ...; the
+// passes are joined by laser-off travel. stride 1 is assembleToolPath itself.
+ToolPath assembleInterleaved(const ZigzagGrid& grid, const std::vector<PolygonWithHoles>& region,
+                             const AssemblyParams& params, int stride);
+
+// Shortens every track (maximal run of consecutive laser-on segments) of `path` by `trim` (m) at
+// both ends; the cut-off parts become laser-off travel. A track not longer than
+// 2 trim + min_length becomes travel altogether. Segment order and end points are kept; the new
+// laser-off pieces move at travel_speed (m/s; <= 0 keeps the segment's speed).
+void trimTrackEnds(ToolPath& path, double trim, double min_length = 0.0, double travel_speed = 0.0);
 
 struct ClusterInfo {
   int id = 0;
@@ -91,6 +132,11 @@ class PlanningError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// The band of the given width along every edge of the section (both sides of each edge, square
+// at the corners), as rings to subtract from the section: section minus these rings is the
+// section shrunk by `width` (m). Empty for width <= 0.
+std::vector<Ring> boundaryBand(const PolygonWithHoles& section, double width);
 
 // Number of correction layers K for a peak-to-valley delta_h and layer height h.
 int correctionLayerCount(double delta_h, double layer_height);

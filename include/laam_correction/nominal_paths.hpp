@@ -30,6 +30,12 @@ struct NominalPathParams {
   double travel_speed = 0.05;        // m/s, laser-off
   double min_on_length = 0.0;        // m, shorter laser-on pieces are travelled with the laser off
   std::vector<double> hatch_angles_rad = {0.0, 1.5707963267948966};  // rad, cycled over layers
+  double edge_inset = 0.0;           // m: hatch the section shrunk by this (beam compensation: the
+                                     // melt pool spreads past a track's centre line, so tracks that
+                                     // end on or run along the wall put material beside the part);
+                                     // 0 = tracks up to the theoretical boundary (the paper)
+  int track_stride = 1;              // 1 (paper): lines in order; s > 1: s interleaved passes
+                                     // (PlannerParams::track_stride): no heat build-up at turnarounds
 };
 
 // One layer's path on the section (outer rings CCW, holes CW, as PartMesh::slice returns) at

@@ -61,8 +61,11 @@ BuildOutcome runBuild(const BuildSpec& spec, CellBackend& cell, const BuildObser
   int n = std::min(per_cycle, static_cast<int>(std::lround(spec.total_height / h)));
   double height = 0.0;  // m, measured top (the substrate at first)
   int layer_index = 0;  // global nominal layer counter: sets the hatch direction
+  double peak_prev = 0.0;  // m, highest point after the previous cycle (the substrate at first)
 
-  for (int cycle = 1; cycle <= spec.max_cycles && n > 0; ++cycle) {
+  bool scan_only_cycle = false;  // a last cycle of 0 nominal layers that only scans and corrects
+  for (int cycle = 1; cycle <= spec.max_cycles && (n > 0 || scan_only_cycle); ++cycle) {
+    scan_only_cycle = false;
     CycleRecord rec;
     rec.cycle = cycle;
     rec.nominal_layers = n;
@@ -97,37 +100,61 @@ BuildOutcome runBuild(const BuildSpec& spec, CellBackend& cell, const BuildObser
     step(BuildStep::Plan, cycle, 0, n);
     if (section.size() != 1)
       throw std::invalid_argument("the planner takes one cross-section polygon (with holes) per height");
+    const bool last_cycle = std::min(cycle * spec.cycle_height, spec.total_height) >= spec.total_height - 1e-9;
     PlannerParams pp = spec.planner;
     pp.layer_height = h;
     pp.max_top = std::min(pp.max_top, spec.total_height);
+    if (last_cycle && spec.final_fill_to_top) {
+      pp.anchor_top = true;
+      pp.fill_to_nearest = true;
+    }
     rec.plan = cell.plan(*scan, section.front(), pp, cycle);
     rec.height_before = rec.plan.z_mean;
     rec.delta_h = rec.plan.delta_h;
+    rec.peak_before = rec.plan.z_max;
     rec.plan_time = rec.plan.times.total;
     if (!rec.plan.layers.empty())
       rec.plan_time_per_layer = (rec.plan.times.total - rec.plan.times.filter) / rec.plan.layers.size();
     rec.height_after = rec.plan.z_mean;
     rec.delta_h_after = rec.plan.delta_h;
+    rec.peak_after = rec.plan.z_max;
 
-    // 4. Correct when delta h > h.
-    if (spec.correction && rec.plan.correct && !rec.plan.layers.empty()) {
-      if (cancelled()) {
-        out.cancelled = true;
-        return out;
-      }
-      step(BuildStep::Correct, cycle, 0, static_cast<int>(rec.plan.layers.size()));
-      cell.execute(rec.plan.toolpath, "cycle " + std::to_string(cycle) + " correction");
-      rec.corrected = true;
-      rec.correction_layers = static_cast<int>(rec.plan.layers.size());
-      out.correction_layers += rec.correction_layers;
-      if (spec.measure_after_correction) {
+    // 4. Correct when the planner asks for it (delta h > h); scan again and, with more than one
+    // round, correct again from the new scan.
+    if (spec.correction) {
+      CorrectionPlan plan = rec.plan;
+      for (int round = 1; round <= std::max(1, spec.correction_rounds); ++round) {
+        if (!plan.correct || plan.layers.empty()) break;
+        if (cancelled()) {
+          out.cancelled = true;
+          return out;
+        }
+        step(BuildStep::Correct, cycle, 0, static_cast<int>(plan.layers.size()));
+        cell.execute(plan.toolpath, "cycle " + std::to_string(cycle) + " correction" +
+                                        (round > 1 ? " round " + std::to_string(round) : std::string()));
+        rec.corrected = true;
+        rec.correction_rounds = round;
+        const int k = static_cast<int>(plan.layers.size());
+        rec.correction_layers += k;
+        out.correction_layers += k;
+        if (!spec.measure_after_correction) {
+          // Unmeasured: every point ends between the top plane and one layer above it (within
+          // h/2 of it when filled to the nearest layer).
+          const double top = plan.layers.back().z_ref;
+          rec.height_after = top + (pp.fill_to_nearest ? 0.0 : 0.5 * h);
+          rec.peak_after = std::max(plan.z_max, top + (pp.fill_to_nearest ? 0.5 : 1.0) * h);
+          break;
+        }
         step(BuildStep::Measure, cycle, 0, n);
         Cloud::Ptr again = cell.scan(cycle, "after correction");
         const SurfaceStats s = measureSurface(*again, section, pp.filter, pp.edge_margin);
         rec.height_after = s.mean;
         rec.delta_h_after = s.max - s.min;
-      } else {
-        rec.height_after = rec.plan.z_min + rec.correction_layers * h + 0.5 * h;
+        rec.peak_after = s.max;
+        if (round < spec.correction_rounds) {
+          step(BuildStep::Plan, cycle, 0, n);
+          plan = cell.plan(*again, section.front(), pp, cycle);
+        }
       }
     }
 
@@ -138,6 +165,16 @@ BuildOutcome runBuild(const BuildSpec& spec, CellBackend& cell, const BuildObser
       const CycleUpdate u = nextCycle(cycle, spec.cycle_height, height, h, spec.total_height);
       rec.height_error = u.height_error;
       rec.next_layers = u.next_layers;
+      const bool next_is_last = u.target >= spec.total_height - 1e-9;
+      if (spec.final_peaks_below_top && next_is_last && rec.nominal_layers > 0) {
+        // The highest point rose this fast per nominal layer in this cycle (at least h).
+        const double rise = std::max(h, (rec.peak_before - peak_prev) / rec.nominal_layers);
+        const int fit = static_cast<int>(std::floor((spec.total_height - rec.peak_after) / rise + 1e-9));
+        rec.next_layers = std::max(0, std::min(rec.next_layers, fit));
+        // Even with no nominal layer left, the last cycle fills the part up to its height.
+        scan_only_cycle = rec.next_layers == 0 && !last_cycle && spec.total_height - height > 0.5 * h;
+      }
+      peak_prev = rec.peak_after;
     } else {
       rec.height_error = cycle * spec.cycle_height - height;
       const int remaining = static_cast<int>(std::lround(spec.total_height / h)) - out.nominal_layers;

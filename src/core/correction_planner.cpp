@@ -87,13 +87,107 @@ void validateParams(const PlannerParams& p) {
   if (p.dbscan.min_pts < 1) throw PlanningError("DBSCAN min_pts must be >= 1");
   if (p.zigzag.dy == 0.0 || !std::isfinite(p.zigzag.dy)) throw PlanningError("zigzag dy (m) must be non-zero");
   if (p.zigzag.nl < 0) throw PlanningError("zigzag nl must be >= 0");
+  if (p.track_stride < 1) throw PlanningError("track stride must be >= 1");
   if (p.max_layers < 0) throw PlanningError("max_layers must be >= 0");
   if (!(p.boundary_snap >= 0.0)) throw PlanningError("boundary snap (m) must be >= 0");
   if (!(p.edge_margin >= 0.0)) throw PlanningError("edge margin (m) must be >= 0");
   if (!(p.min_on_length >= 0.0)) throw PlanningError("minimum laser-on length (m) must be >= 0");
+  if (!(p.end_trim >= 0.0) || !std::isfinite(p.end_trim)) throw PlanningError("end trim (m) must be >= 0");
+  if (!(p.region_inset >= 0.0) || !std::isfinite(p.region_inset)) throw PlanningError("region inset (m) must be >= 0");
 }
 
 }  // namespace
+
+std::vector<Ring> boundaryBand(const PolygonWithHoles& section, double width) {
+  std::vector<Ring> band;
+  if (!(width > 0.0)) return band;
+  std::vector<const Ring*> rings = {&section.outer};
+  for (const auto& h : section.holes) rings.push_back(&h);
+  for (const Ring* r : rings) {
+    const auto& v = r->vertices;
+    for (std::size_t e = 0; e < v.size(); ++e) {
+      const Point2& a = v[e];
+      const Point2& b = v[(e + 1) % v.size()];
+      const double len = (b - a).norm();
+      if (!(len > 0.0)) continue;
+      // A rectangle around the edge, grown by `width` along it too, so the corners are covered.
+      const Point2 u = (b - a) / len, n(-u.y(), u.x());
+      const Point2 a0 = a - width * u, b0 = b + width * u;
+      band.push_back(Ring{{a0 - width * n, b0 - width * n, b0 + width * n, a0 + width * n}});
+    }
+  }
+  return band;
+}
+
+ToolPath assembleInterleaved(const ZigzagGrid& grid, const std::vector<PolygonWithHoles>& region,
+                             const AssemblyParams& params, int stride) {
+  if (stride < 1) throw std::invalid_argument("track stride must be >= 1");
+  if (stride == 1) return assembleToolPath(grid, region, params);
+  ToolPath path;
+  for (int r = 0; r < stride; ++r) {
+    ZigzagGrid pass;
+    pass.covers_box = grid.covers_box;
+    for (std::size_t i = r; i < grid.lines.size(); i += static_cast<std::size_t>(stride)) pass.lines.push_back(grid.lines[i]);
+    ToolPath part = assembleToolPath(pass, region, params);
+    if (part.segments.empty()) continue;
+    if (!path.segments.empty() && (path.segments.back().end - part.segments.front().start).norm() > 0.0) {
+      ToolSegment travel;
+      travel.start = path.segments.back().end;
+      travel.end = part.segments.front().start;
+      travel.laser_on = false;
+      travel.layer = params.layer;
+      travel.speed = params.travel_speed;
+      path.segments.push_back(travel);
+    }
+    path.segments.insert(path.segments.end(), part.segments.begin(), part.segments.end());
+  }
+  return path;
+}
+
+void trimTrackEnds(ToolPath& path, double trim, double min_length, double travel_speed) {
+  if (!(trim > 0.0)) return;
+  auto& seg = path.segments;
+  std::vector<ToolSegment> out;
+  std::size_t i = 0;
+  while (i < seg.size()) {
+    if (!seg[i].laser_on) {
+      out.push_back(seg[i++]);
+      continue;
+    }
+    std::size_t j = i;  // track = seg[i..j)
+    double length = 0.0;
+    while (j < seg.size() && seg[j].laser_on && (j == i || (seg[j].start - seg[j - 1].end).norm() < 1e-9)) {
+      length += (seg[j].end - seg[j].start).norm();
+      ++j;
+    }
+    const double keep_from = trim, keep_to = length - trim;
+    double s0 = 0.0;
+    for (std::size_t k = i; k < j; ++k) {
+      const ToolSegment& s = seg[k];
+      const double L = (s.end - s.start).norm(), s1 = s0 + L;
+      auto at = [&](double d) { return Point3(s.start + (s.end - s.start) * (L > 0 ? (d - s0) / L : 0.0)); };
+      auto piece = [&](double a, double b, bool on) {
+        if (!(b > a)) return;
+        ToolSegment p = s;
+        p.start = at(a);
+        p.end = at(b);
+        p.laser_on = on;
+        if (!on && travel_speed > 0.0) p.speed = travel_speed;
+        out.push_back(p);
+      };
+      if (keep_to - keep_from <= min_length) {
+        piece(s0, s1, false);
+      } else {
+        piece(s0, std::min(s1, keep_from), false);
+        piece(std::max(s0, keep_from), std::min(s1, keep_to), true);
+        piece(std::max(s0, keep_to), s1, false);
+      }
+      s0 = s1;
+    }
+    i = j;
+  }
+  seg = std::move(out);
+}
 
 int correctionLayerCount(double delta_h, double layer_height) {
   if (!(layer_height > 0.0)) throw std::invalid_argument("layer height must be > 0 m");
@@ -114,7 +208,9 @@ LayerPlan planLayer(const Cloud& filtered, const PolygonWithHoles& cross_section
   layer.z_tool = z_ref - params.layer_height;
 
   auto t0 = Clock::now();
-  layer.above = sliceAbove(filtered, z_ref);
+  // Points this close below the plane already count as high enough (fill_to_nearest).
+  const double z_cut = params.fill_to_nearest ? z_ref - 0.5 * params.layer_height : z_ref;
+  layer.above = sliceAbove(filtered, z_cut);
   auto t1 = Clock::now();
   t.slice += seconds(t0, t1);
 
@@ -170,7 +266,7 @@ LayerPlan planLayer(const Cloud& filtered, const PolygonWithHoles& cross_section
     }
     std::vector<std::vector<Point2>> enclosed(hull_rings.size());
     for (const auto& p : filtered.points) {
-      if (static_cast<double>(p.z) > z_ref) continue;
+      if (static_cast<double>(p.z) > z_cut) continue;
       const int cx = static_cast<int>(std::lround((p.x - lo.x()) / cell));
       const int cy = static_cast<int>(std::lround((p.y - lo.y()) / cell));
       if (cx < 0 || cy < 0 || cx >= cols || cy >= rows) continue;
@@ -195,6 +291,9 @@ LayerPlan planLayer(const Cloud& filtered, const PolygonWithHoles& cross_section
   auto t3 = Clock::now();
   t.hull += seconds(t2, t3);
 
+  // The band along the walls is left out like a bulge (after the dents were assigned, so a band
+  // never gives area back).
+  for (Ring& r : boundaryBand(cross_section, params.region_inset)) shapes.push_back({std::move(r), {}});
   layer.region = depositionRegion(cross_section, shapes);
   layer.region_area = area(layer.region);
   layer.hull_area = std::max(0.0, area(cross_section) - layer.region_area);
@@ -231,7 +330,8 @@ LayerPlan planLayer(const Cloud& filtered, const PolygonWithHoles& cross_section
     ap.travel_speed = params.travel_speed;
     ap.first_forward = (index % 2 == 0);
     ap.min_on_length = params.min_on_length;
-    layer.toolpath = assembleToolPath(grid, layer.region, ap);
+    layer.toolpath = assembleInterleaved(grid, layer.region, ap, params.track_stride);
+    trimTrackEnds(layer.toolpath, params.end_trim, params.min_on_length, params.travel_speed);
   }
   auto t5 = Clock::now();
   t.toolpath += seconds(t4, t5);
@@ -284,12 +384,18 @@ CorrectionPlan planCorrection(const Cloud& scan, const PolygonWithHoles& cross_s
   int k = correctionLayerCount(plan.delta_h, params.layer_height);
   // Material above the nominal part can only be machined off: stop the planes at max_top.
   const int k_cap = static_cast<int>(std::floor((params.max_top - zmin) / params.layer_height + 1e-9));
-  if (std::isfinite(params.max_top) && k > std::max(0, k_cap)) {
+  if (!params.anchor_top && std::isfinite(params.max_top) && k > std::max(0, k_cap)) {
     plan.warnings.push_back("correction capped at the part's top: " + std::to_string(std::max(0, k_cap)) + " of " +
                             std::to_string(k) + " layers planned");
     k = std::max(0, k_cap);
   }
   plan.correct = plan.delta_h > params.layer_height;
+  double base = zmin;  // z_ref(i) = base + (i + 1) h
+  if (params.anchor_top && std::isfinite(params.max_top)) {
+    k = std::max(0, static_cast<int>(std::floor((params.max_top - zmin) / params.layer_height + 0.5)));
+    base = params.max_top - k * params.layer_height;
+    plan.correct = k > 0;
+  }
   if (k > params.max_layers) {
     std::ostringstream m;
     m << "the surface needs " << k << " correction layers (delta h = " << plan.delta_h * 1e3
@@ -297,8 +403,10 @@ CorrectionPlan planCorrection(const Cloud& scan, const PolygonWithHoles& cross_s
     throw PlanningError(m.str());
   }
   for (int i = 0; i < k; ++i) {
-    const double z_ref = zmin + (i + 1) * params.layer_height;
-    LayerPlan layer = planLayer(*filtered, cross_section, z_ref, i, params, &plan.times);
+    const double z_ref = base + (i + 1) * params.layer_height;
+    PlannerParams lp = params;
+    if (params.alternate_hatch && i % 2 == 1) std::swap(lp.zigzag.dx, lp.zigzag.dy);
+    LayerPlan layer = planLayer(*filtered, cross_section, z_ref, i, lp, &plan.times);
     if (layer.toolpath.segments.empty())
       plan.warnings.push_back("correction layer " + std::to_string(i) + " has no deposition region left");
     plan.toolpath.segments.insert(plan.toolpath.segments.end(), layer.toolpath.segments.begin(),

@@ -65,6 +65,9 @@ ToolPath nominalLayerPath(const std::vector<PolygonWithHoles>& section, double z
   const Rotation to_grid(-angle_rad, origin);
   const Rotation back = to_grid.inverse();
 
+  if (params.track_stride < 1) throw std::invalid_argument("track stride must be >= 1");
+  if (!(params.edge_inset >= 0.0) || !std::isfinite(params.edge_inset))
+    throw std::invalid_argument("edge inset must be >= 0 m");
   std::vector<PolygonWithHoles> region;
   Point2 rlo = Point2::Constant(std::numeric_limits<double>::infinity()), rhi = -rlo;
   for (const auto& p : section) {
@@ -75,8 +78,15 @@ ToolPath nominalLayerPath(const std::vector<PolygonWithHoles>& section, double z
       rlo = rlo.cwiseMin(v);
       rhi = rhi.cwiseMax(v);
     }
-    region.push_back(normalised(q));
+    if (params.edge_inset > 0.0) {
+      // Shrunk section = section minus a band along its edges (exact Boolean difference).
+      const PolygonWithHoles n = normalised(q);
+      for (auto& r : depositionRegion(n, boundaryBand(n, params.edge_inset))) region.push_back(std::move(r));
+    } else {
+      region.push_back(normalised(q));
+    }
   }
+  if (region.empty()) return {};
   const Point2 margin = Point2::Constant(1e-4);  // lines start and end outside the section
   const ZigzagGrid grid = zigzagGrid(params.zigzag, origin, rlo - margin, rhi + margin);
   if (!grid.covers_box) {
@@ -92,7 +102,7 @@ ToolPath nominalLayerPath(const std::vector<PolygonWithHoles>& section, double z
   ap.travel_speed = params.travel_speed;
   ap.first_forward = (layer % 2 == 0);
   ap.min_on_length = params.min_on_length;
-  ToolPath path = assembleToolPath(grid, region, ap);
+  ToolPath path = assembleInterleaved(grid, region, ap, params.track_stride);
   for (auto& s : path.segments) {
     const Point2 a = back(s.start.head<2>()), b = back(s.end.head<2>());
     s.start.head<2>() = a;

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <cmath>
 #include <random>
 #include <sys/stat.h>
 
@@ -70,11 +71,43 @@ struct Run {
   double seconds = 0.0;       // wall time
 };
 
-cv::Vec3b colour(double t) {  // t in [0, 1] -> blue..red
-  cv::Mat one(1, 1, CV_8UC1, cv::Scalar(static_cast<int>(std::clamp(t, 0.0, 1.0) * 255)));
-  cv::Mat rgb;
-  cv::applyColorMap(one, rgb, cv::COLORMAP_JET);
-  return rgb.at<cv::Vec3b>(0, 0);
+cv::Vec3b colour(double t) {  // t in [0, 1] -> blue..red (jet), from a table made once
+  static const cv::Mat lut = [] {
+    cv::Mat ramp(1, 256, CV_8UC1), rgb;
+    for (int i = 0; i < 256; ++i) ramp.at<uchar>(0, i) = static_cast<uchar>(i);
+    cv::applyColorMap(ramp, rgb, cv::COLORMAP_JET);
+    return rgb;
+  }();
+  return lut.at<cv::Vec3b>(0, static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * 255)));
+}
+
+// Where the volume error of a map lies: outside the nominal footprint (material beside the
+// walls), and inside it by distance to the wall, above and below the nominal top (m^3).
+struct ErrorBreakdown {
+  double outside = 0;                       // beside the walls (nominal height 0 there)
+  double rim_above = 0, rim_below = 0;      // inside, within 1 mm of the wall
+  double band_above = 0, band_below = 0;    // inside, 1..3 mm from the wall
+  double core_above = 0, core_below = 0;    // inside, more than 3 mm from the wall
+  double total() const { return outside + rim_above + rim_below + band_above + band_below + core_above + core_below; }
+};
+
+ErrorBreakdown breakdown(const HeightGrid& m, double half_x, double half_y, double top) {
+  ErrorBreakdown b;
+  const double a = m.resolution * m.resolution;
+  for (int iy = 0; iy < m.height; ++iy)
+    for (int ix = 0; ix < m.width; ++ix) {
+      const double x = m.cellX(ix), y = m.cellY(iy), z = m.at(ix, iy);
+      const double d = std::min(half_x - std::abs(x), half_y - std::abs(y));  // > 0 inside
+      if (d < 0) {
+        b.outside += std::abs(z) * a;
+        continue;
+      }
+      const double e = (z - top) * a;
+      double& above = d < 0.001 ? b.rim_above : d < 0.003 ? b.band_above : b.core_above;
+      double& below = d < 0.001 ? b.rim_below : d < 0.003 ? b.band_below : b.core_below;
+      (e > 0 ? above : below) += std::abs(e);
+    }
+  return b;
 }
 
 // Fig. 15 / Fig. 17 style figures.
@@ -144,22 +177,57 @@ void drawProfiles(const std::string& path, const std::vector<std::pair<std::stri
 
 }  // namespace
 
+// The build strategy of the "strategy" build: what a real cell can change besides the paper's
+// planner (docs/experiment.md). Defaults = the tuned set.
+struct Strategy {
+  double nominal_inset = 0.0005;  // m, nominal hatch on the section shrunk by this
+  bool nominal_cross = true;      // nominal layers alternate 0 / 90 deg
+  int nominal_stride = 3;         // nominal tracks in 3 interleaved passes
+  int stride = 3;                 // correction tracks in 3 interleaved passes
+  bool alternate_hatch = true;    // odd correction layers on the perpendicular hatch
+  double end_trim = 0.0005;       // m, correction tracks pulled back at both ends
+  double region_inset = 0.0;      // m
+  double min_on = PlannerParams{}.min_on_length;  // m
+  int rounds = 1;
+  bool fill_to_top = true;        // last cycle filled to the final height (nearest layer)
+  bool peaks_below = false;       // last cycle's nominal layers keep the peaks below the top
+};
+
 int main(int argc, char** argv) {
   std::string out_dir = "out/experiment";
   std::uint32_t seed = 1;
   double resolution = 1e-4, scan_pitch = 2e-4, noise = 4e-6, fine_dwell = -1.0;
   int layers = 32, per_cycle = 8;
   double edge_margin = 0.001;
-  po::options_description opts("laam_experiment: the paper's block, open loop and corrected, on the twin\n\nOptions");
+  bool quick = false;
+  Strategy st;
+  po::options_description opts(
+      "laam_experiment: the paper's block on the twin - open loop, corrected with the paper's planner, and\n"
+      "corrected with the build strategy below (docs/experiment.md)\n\nOptions");
   opts.add_options()("help", "show this help")("out-dir", po::value(&out_dir)->default_value(out_dir), "figures and reports")(
-      "seed", po::value(&seed)->default_value(seed), "powder-flow seed (same for both builds)")(
+      "seed", po::value(&seed)->default_value(seed), "powder-flow seed (same for every build)")(
       "layers", po::value(&layers)->default_value(layers), "nominal layers (paper: 32)")(
       "per-cycle", po::value(&per_cycle)->default_value(per_cycle), "layers per cycle, H_n / h (paper: 8)")(
       "resolution", po::value(&resolution)->default_value(resolution), "twin height-map cell (m)")(
       "scan-pitch", po::value(&scan_pitch)->default_value(scan_pitch), "scan point spacing (m)")(
       "scan-noise", po::value(&noise)->default_value(noise), "scan noise sigma (m); sensor: 4e-6")(
-      "edge-margin", po::value(&edge_margin)->default_value(edge_margin), "planner edge margin for delta h (m)")(
-      "fine-dwell", po::value(&fine_dwell)->default_value(fine_dwell), "dwell at fine points (s); <0: twin default");
+      "edge-margin", po::value(&edge_margin)->default_value(edge_margin), "planner edge margin for delta h (m), both corrected builds")(
+      "fine-dwell", po::value(&fine_dwell)->default_value(fine_dwell), "dwell at fine points (s); <0: twin default")(
+      "strategy-only", po::bool_switch(&quick), "build only the strategy part (quick trials)");
+  po::options_description sopts("Build strategy of the third build (m, s)");
+  sopts.add_options()(
+      "nominal-inset", po::value(&st.nominal_inset)->default_value(st.nominal_inset), "nominal hatch on the section shrunk by this (m)")(
+      "nominal-cross-hatch", po::value(&st.nominal_cross)->default_value(st.nominal_cross), "nominal layers alternate 0 / 90 deg")(
+      "nominal-stride", po::value(&st.nominal_stride)->default_value(st.nominal_stride), "nominal tracks in this many interleaved passes")(
+      "stride", po::value(&st.stride)->default_value(st.stride), "correction tracks in this many interleaved passes")(
+      "alternate-hatch", po::value(&st.alternate_hatch)->default_value(st.alternate_hatch), "odd correction layers on the perpendicular hatch")(
+      "end-trim", po::value(&st.end_trim)->default_value(st.end_trim), "correction tracks pulled back this far at both ends (m)")(
+      "region-inset", po::value(&st.region_inset)->default_value(st.region_inset), "correction region kept this far from the walls (m)")(
+      "min-on-length", po::value(&st.min_on)->default_value(st.min_on), "shortest laser-on correction piece (m)")(
+      "rounds", po::value(&st.rounds)->default_value(st.rounds), "correction rounds per cycle (scan and correct again)")(
+      "final-fill-to-top", po::value(&st.fill_to_top)->default_value(st.fill_to_top), "last cycle: fill to the final height, nearest layer")(
+      "final-peaks-below-top", po::value(&st.peaks_below)->default_value(st.peaks_below), "last cycle: nominal layers keep the peaks below the top");
+  opts.add(sopts);
   try {
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, opts), vm);
@@ -176,8 +244,9 @@ int main(int argc, char** argv) {
     MotionProfile motion;
     if (fine_dwell >= 0) motion.fine_point_dwell = fine_dwell;
 
-    std::vector<std::pair<std::string, Run>> runs = {{"open loop", {}}, {"corrected", {}}};
+    std::vector<std::pair<std::string, Run>> runs = {{"open loop", {}}, {"paper corr.", {}}, {"strategy", {}}};
     for (auto& [name, run] : runs) {
+      if (quick && name != "strategy") continue;
       const auto t0 = std::chrono::steady_clock::now();
       DepositionTwin twin(makeHeightGrid(-half, half, -half, half, resolution, 0.0), dep);
       TwinCell cell(twin, motion, scan_pitch, noise, seed + 1000);
@@ -186,69 +255,124 @@ int main(int argc, char** argv) {
       spec.layer_height = h;
       spec.cycle_height = per_cycle * h;
       spec.total_height = layers * h;
-      spec.correction = name == "corrected";
+      spec.correction = name != "open loop";
       spec.planner.edge_margin = edge_margin;
       // One hatch direction, as the twin was calibrated against the paper's open-loop block.
       spec.nominal.hatch_angles_rad = {0.0};
+      if (name == "strategy") {
+        spec.nominal.edge_inset = st.nominal_inset;
+        if (st.nominal_cross) spec.nominal.hatch_angles_rad = {0.0, 1.5707963267948966};
+        spec.nominal.track_stride = st.nominal_stride;
+        spec.planner.track_stride = st.stride;
+        spec.planner.alternate_hatch = st.alternate_hatch;
+        spec.planner.end_trim = st.end_trim;
+        spec.planner.region_inset = st.region_inset;
+        spec.planner.min_on_length = st.min_on;
+        spec.correction_rounds = st.rounds;
+        spec.final_fill_to_top = st.fill_to_top;
+        spec.final_peaks_below_top = st.peaks_below;
+      }
       BuildObserver obs;
       obs.on_step = [&](BuildStep s, int c, int j, int n) {
-        if (s == BuildStep::Deposit) std::printf("\r%-10s cycle %d  layer %2d/%-2d ", name.c_str(), c, j, n);
-        else std::printf("\r%-10s cycle %d  %-8s      ", name.c_str(), c, buildStepName(s));
+        if (s == BuildStep::Deposit) std::printf("\r%-12s cycle %d  layer %2d/%-2d ", name.c_str(), c, j, n);
+        else std::printf("\r%-12s cycle %d  %-8s      ", name.c_str(), c, buildStepName(s));
         std::fflush(stdout);
       };
       run.outcome = runBuild(spec, cell, obs);
-      std::printf("\r%-40s\r", "");
+      std::printf("\r%-44s\r", "");
       run.snapshots = cell.snapshots;
       run.final_map = twin.map();
       run.volume_error = absoluteVolumeError(twin.map(), nominalPrism(section, 0.0, layers * h));
       run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
     const Run& open = runs[0].second;
-    const Run& corr = runs[1].second;
+    const Run& paper = runs[1].second;
+    const Run& strat = runs[2].second;
+    const std::vector<const Run*> built = quick ? std::vector<const Run*>{&strat} : std::vector<const Run*>{&open, &paper, &strat};
+    auto label = [&](const Run* r) { return r == &open ? "open loop" : r == &paper ? "paper corr." : "strategy"; };
 
     std::printf("\nThe paper's block (30 x 30 x %.0f mm, %d layers of %.1f mm, scans every %d layers), twin seed %u\n\n",
                 layers * h * 1e3, layers, h * 1e3, per_cycle, seed);
-    std::printf("%-44s %12s %12s %12s %12s\n", "", "paper open", "twin open", "paper corr.", "twin corr.");
-    std::printf("%-44s %12.1f %12.1f %12.1f %12.1f\n", "integrated absolute volume error (mm^3)", 1767.6,
-                open.volume_error * 1e9, 334.1, corr.volume_error * 1e9);
-    std::printf("%-44s %12s %12.3f %12s %12.3f\n", "final mean height - 16 mm (mm)", "-",
-                (open.outcome.final_height - layers * h) * 1e3, "-", (corr.outcome.final_height - layers * h) * 1e3);
-    std::printf("%-44s %12s %12d %12s %12d\n", "correction layers added", "0", 0, "-", corr.outcome.correction_layers);
-    double tpl = 0;
-    int nl = 0;
-    for (const auto& c : corr.outcome.cycles)
-      if (c.correction_layers > 0) {
-        tpl += c.plan_time_per_layer * c.correction_layers;
-        nl += c.correction_layers;
-      }
-    std::printf("%-44s %12s %12s %12.2f %12.4f\n", "planning time per correction layer (s)", "-", "-", 3.06,
-                nl ? tpl / nl : 0.0);
-    std::printf("%-44s %12s %12.1f %12s %12.1f\n", "simulation wall time (s)", "-", open.seconds, "-", corr.seconds);
-    std::printf("\n%-6s | %-28s | %-52s\n", "cycle", "open loop: n, dh (mm), H (mm)", "corrected: n, dh before -> after (mm), K, H_a (mm), n_next");
-    for (std::size_t i = 0; i < std::max(open.outcome.cycles.size(), corr.outcome.cycles.size()); ++i) {
-      char a[64] = "", b[96] = "";
-      if (i < open.outcome.cycles.size()) {
-        const auto& c = open.outcome.cycles[i];
-        std::snprintf(a, sizeof a, "%2d, %5.2f, %6.2f", c.nominal_layers, c.delta_h * 1e3, c.height_before * 1e3);
-      }
-      if (i < corr.outcome.cycles.size()) {
-        const auto& c = corr.outcome.cycles[i];
-        std::snprintf(b, sizeof b, "%2d, %5.2f -> %5.2f, K=%d, %6.2f, %d", c.nominal_layers, c.delta_h * 1e3,
-                      c.delta_h_after * 1e3, c.correction_layers, c.height_after * 1e3, c.next_layers);
-      }
-      std::printf("%-6zu | %-28s | %-52s\n", i + 1, a, b);
+    std::printf("%-42s %11s %11s %11s %11s %11s\n", "", "paper open", "twin open", "paper corr.", "twin paper", "twin strat.");
+    auto vol = [](const Run& r) -> double { return r.final_map.empty() ? NAN : r.volume_error * 1e9; };
+    std::printf("%-42s %11.1f %11.1f %11.1f %11.1f %11.1f\n", "integrated absolute volume error (mm^3)", 1767.6, vol(open),
+                334.1, vol(paper), vol(strat));
+    auto top = [](const Run& r) -> double {
+      return r.final_map.empty() ? NAN : r.volume_error * 1e9 - breakdown(r.final_map, 0.015, 0.015, 0.016).outside * 1e9;
+    };
+    std::printf("%-42s %11s %11.1f %11s %11.1f %11.1f\n", "  of it inside the 30 x 30 mm footprint", "-", top(open), "-",
+                top(paper), top(strat));
+    auto fh = [&](const Run& r) -> double { return r.final_map.empty() ? NAN : (r.outcome.final_height - layers * h) * 1e3; };
+    std::printf("%-42s %11s %11.3f %11s %11.3f %11.3f\n", "final mean height - 16 mm (mm)", "-", fh(open), "-", fh(paper),
+                fh(strat));
+    auto dh = [&](const Run& r) -> double {
+      if (r.outcome.cycles.empty()) return NAN;
+      const auto& c = r.outcome.cycles.back();
+      return (c.corrected ? c.delta_h_after : c.delta_h) * 1e3;
+    };
+    std::printf("%-42s %11s %11.2f %11s %11.2f %11.2f\n", "final dh, 1 mm in from the walls (mm)", "-", dh(open), "-",
+                dh(paper), dh(strat));
+    std::printf("%-42s %11s %11d %11s %11d %11d\n", "correction layers added", "0", 0, "-", paper.outcome.correction_layers,
+                strat.outcome.correction_layers);
+    auto tpl = [](const Run& r) {
+      double t = 0;
+      int n = 0;
+      for (const auto& c : r.outcome.cycles)
+        if (c.correction_layers > 0) {
+          t += c.plan_time_per_layer * c.correction_layers;
+          n += c.correction_layers;
+        }
+      return n ? t / n : 0.0;
+    };
+    std::printf("%-42s %11s %11s %11.2f %11.4f %11.4f\n", "planning time per correction layer (s)", "-", "-", 3.06, tpl(paper),
+                tpl(strat));
+    std::printf("%-42s %11s %11.1f %11s %11.1f %11.1f\n", "simulation wall time (s)", "-", open.seconds, "-", paper.seconds,
+                strat.seconds);
+    for (const Run* r : built) {
+      std::printf("\n%s: cycle | n_i | dh before -> after (mm) | peak before -> after (mm) | K | H_a (mm) | dH_i (mm) | n_i+1\n",
+                  label(r));
+      for (const auto& c : r->outcome.cycles)
+        std::printf("  %d | %2d | %5.2f -> %5.2f | %6.2f -> %6.2f | %2d | %6.2f | %+6.2f | %d\n", c.cycle, c.nominal_layers,
+                    c.delta_h * 1e3, (c.corrected ? c.delta_h_after : c.delta_h) * 1e3, c.peak_before * 1e3,
+                    (c.corrected ? c.peak_after : c.peak_before) * 1e3, c.correction_layers,
+                    (c.corrected ? c.height_after : c.height_before) * 1e3, c.height_error * 1e3, c.next_layers);
     }
-    const std::vector<std::pair<std::string, const Run*>> figs = {{"open loop", &open}, {"corrected", &corr}};
+    std::printf("\nwhere the final volume error lies (mm^3): beside the walls | inside, above / below the nominal top:\n"
+                "%-12s %8s | %-17s %-17s %-17s\n", "", "outside", "rim < 1 mm", "band 1-3 mm", "core > 3 mm");
+    for (const Run* r : built) {
+      const ErrorBreakdown b = breakdown(r->final_map, 0.015, 0.015, layers * h);
+      std::printf("%-12s %8.1f | %7.1f / %-7.1f %7.1f / %-7.1f %7.1f / %-7.1f (sum %.1f)\n", label(r), b.outside * 1e9,
+                  b.rim_above * 1e9, b.rim_below * 1e9, b.band_above * 1e9, b.band_below * 1e9, b.core_above * 1e9,
+                  b.core_below * 1e9, b.total() * 1e9);
+    }
+    std::vector<std::pair<std::string, const Run*>> figs;
+    for (const Run* r : built) figs.push_back({label(r), r});
     drawSurfaces(out_dir + "/surfaces_per_cycle.png", figs, 0.017);
     drawProfiles(out_dir + "/xz_profiles_per_cycle.png", figs, 0.018);
+    auto record = [&](const Run& r) {
+      nlohmann::json j = {{"volume_error", r.volume_error}, {"final_height", r.outcome.final_height},
+                          {"correction_layers", r.outcome.correction_layers}};
+      if (!r.final_map.empty()) {
+        const ErrorBreakdown b = breakdown(r.final_map, 0.015, 0.015, layers * h);
+        j["volume_error_outside_footprint"] = b.outside;
+      }
+      nlohmann::json cycles = nlohmann::json::array();
+      for (const auto& c : r.outcome.cycles)
+        cycles.push_back({{"cycle", c.cycle}, {"nominal_layers", c.nominal_layers}, {"delta_h", c.delta_h},
+                          {"delta_h_after", c.delta_h_after}, {"correction_layers", c.correction_layers},
+                          {"height_after", c.height_after}, {"height_error", c.height_error}, {"next_layers", c.next_layers}});
+      j["cycles"] = cycles;
+      return j;
+    };
     nlohmann::json summary = {
         {"units", {{"length", "m"}, {"volume", "m^3"}, {"time", "s"}}},
         {"seed", seed},
-        {"open_loop", {{"volume_error", open.volume_error}, {"final_height", open.outcome.final_height}}},
-        {"corrected",
-         {{"volume_error", corr.volume_error}, {"final_height", corr.outcome.final_height},
-          {"correction_layers", corr.outcome.correction_layers}}},
         {"paper", {{"open_loop_volume_error", 1767.6e-9}, {"corrected_volume_error", 334.1e-9}, {"plan_time_per_layer", 3.06}}}};
+    if (!quick) {
+      summary["open_loop"] = record(open);
+      summary["corrected_paper_planner"] = record(paper);
+    }
+    summary["corrected_strategy"] = record(strat);
     writeFileAtomically(out_dir + "/summary.json", summary.dump(1));
     std::printf("\nwrote %s/surfaces_per_cycle.png, xz_profiles_per_cycle.png, summary.json\n", out_dir.c_str());
     return 0;
