@@ -1,18 +1,47 @@
 #!/usr/bin/env bash
-# The main job. Sets up (Debian packages + build), then plans the correction of the bundled
-# example scan (a 30 x 30 mm block top with a saddle, bulges and a dent; metres) and writes
-#   out/plan.json  the plan (units in the file)
-#   out/plan.png   every correction layer drawn like the paper's Figs. 10, 13 and 14
+# The main job: the paper's experiment (Sec. 4) on the simulated cell. Sets up (Debian packages +
+# build), starts cell.launch (controller emulator, RAPID bridge, deposition twin, scanner emulator,
+# hand-eye assembler, correction planner, supervisor), builds the 30 x 30 x 16 mm block twice with
+# the same seed through the /laam/build action - open loop, then with in-process correction (32
+# layers of 0.5 mm, scans every 8 layers) - and compares them with the paper:
+#   out/comparison.md         the table beside the paper's (also printed)
+#   out/surfaces_per_cycle.png, out/xz_profiles.png   the figures (like the paper's Figs. 15, 17)
+#   out/builds/<date>_open_loop/, out/builds/<date>_corrected/   every cycle's scan, plan, RAPID, report
+# Environment: LAAM_TIME_SCALE (controller s per wall s, default 10), LAAM_SEED (default 1),
+# LAAM_DEMO_HEIGHT (m, default 0.016; e.g. 0.004 for a one-cycle try).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$ROOT/scripts/setup.sh"
-BIN="$ROOT/laam_ws/devel/lib/laam_correction"
-mkdir -p "$ROOT/out"
-echo "demo: planning the correction of examples/saddle_block_scan.xyz (30 x 30 mm section, h = 0.5 mm)"
-"$BIN/plan_correction" --scan "$ROOT/examples/saddle_block_scan.xyz" --rect-size 0.03,0.03 \
-  --out "$ROOT/out/plan.json" --image "$ROOT/out/plan.png"
-if [[ -f "$ROOT/../shared/data/30_seg.xyz" ]]; then
-  echo "demo: and the authors' real scan 30_seg.xyz (robot frame, levelled from the data)"
-  "$BIN/plan_correction" --scan "$ROOT/../shared/data/30_seg.xyz" --level --rect-size 0.03,0.03 \
-    --out "$ROOT/out/plan_30_seg.json" --image "$ROOT/out/plan_30_seg.png"
-fi
+export PATH="/usr/bin:$PATH"
+set +u
+# shellcheck disable=SC1091
+source "$ROOT/laam_ws/install/setup.bash"
+set -u
+OUT="$ROOT/out"
+mkdir -p "$OUT/builds"
+SCALE="${LAAM_TIME_SCALE:-10}"
+SEED="${LAAM_SEED:-1}"
+HEIGHT="${LAAM_DEMO_HEIGHT:-0.016}"
+
+# A private ROS master on a free port, so the demo never disturbs (or joins) another cell.
+PORT=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+export ROS_MASTER_URI="http://127.0.0.1:$PORT" ROS_HOME="$OUT/ros"
+RWS_PORT=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+echo "demo: starting the simulated cell (time scale $SCALE, log $OUT/cell.log)"
+roslaunch -p "$PORT" laam_correction cell.launch output_root:="$OUT/builds" time_scale:="$SCALE" \
+  rws_port:="$RWS_PORT" > "$OUT/cell.log" 2>&1 &
+LAUNCH=$!
+cleanup() { kill -INT "$LAUNCH" 2>/dev/null || true; wait "$LAUNCH" 2>/dev/null || true; }
+trap cleanup EXIT
+
+run_build() {  # $1 = label, then laam_build flags; prints the build folder on the last line
+  local label="$1"; shift
+  echo "demo: building the block $label (seed $SEED)" >&2
+  rosrun laam_correction laam_build --quiet --seed "$SEED" --total-height "$HEIGHT" "$@" | tee "$OUT/$label.txt" >&2
+  sed -n 's/^ build record: //p' "$OUT/$label.txt" | tail -1
+}
+OPEN=$(run_build open_loop --no-correction)
+CORR=$(run_build corrected)
+[[ -d "$OPEN" && -d "$CORR" ]] || { echo "demo: a build did not finish (see $OUT/cell.log)" >&2; exit 1; }
+rosrun laam_correction laam_report --build "$OPEN" --build "$CORR" --label "open loop" --label corrected --out "$OUT"
+echo "demo: wrote $OUT/comparison.md, $OUT/surfaces_per_cycle.png, $OUT/xz_profiles.png"

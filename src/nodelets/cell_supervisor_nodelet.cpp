@@ -213,7 +213,6 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     if (!(scan_width_ > 0) || !(scan_speed_ > 0) || !(scan_height_ > 0))
       throw std::invalid_argument("CellSupervisor: ~scan_width, ~scan_speed and ~scan_height must be > 0");
 
-    bridge_ = std::make_unique<BridgeClient>(nh, bridge_action_);
     start_scan_ = nh.serviceClient<std_srvs::Trigger>(assembler_ns_ + "/start");
     stop_scan_ = nh.serviceClient<std_srvs::Trigger>(assembler_ns_ + "/stop");
     plan_at_ = nh.serviceClient<laam_correction::PlanCorrection>(planner_ns_ + "/plan_at");
@@ -257,8 +256,13 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
   // the operator cancelled (the bridge stopped the robot with the laser off), runtime_error on
   // any other failure.
   void runProgram(const laam_correction::ToolPath& path, const std::string& what, laam::BuildRecord* record, int cycle) {
-    if (!bridge_->isServerConnected() && !bridge_->waitForServer(ros::Duration(connect_timeout_)))
-      throw std::runtime_error("the RAPID bridge (" + bridge_action_ + ") is not running");
+    // Made on first use, not in onInit: an action client waits for valid ROS time, which in
+    // simulation only starts when the bridge (loaded into the same manager) publishes /clock.
+    if (!bridge_) bridge_ = std::make_unique<BridgeClient>(getNodeHandle(), bridge_action_);
+    const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(connect_timeout_);
+    while (!bridge_->isServerConnected() && !bridge_->waitForServer(ros::Duration(0.2)))
+      if (ros::WallTime::now() > give_up || !ros::ok())
+        throw std::runtime_error("the RAPID bridge (" + bridge_action_ + ") is not running");
     laam_correction::ExecuteProgramGoal goal;
     goal.path = path;
     bridge_->sendGoal(goal);
@@ -503,7 +507,12 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     }
 
     laam::BuildSpec spec;
-    spec.section_at = [part](double z) { return part->slice(z); };
+    // The section just below z: at the part's top (the last scan) it is the top face's outline.
+    spec.section_at = [part](double z) {
+      laam::SliceOptions o;
+      o.side = laam::SliceSide::Below;
+      return part->slice(z, o);
+    };
     spec.layer_height = h;
     spec.cycle_height = hn;
     spec.total_height = total;
@@ -522,6 +531,7 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     fb.target_height = total;
     fb.cycles = static_cast<int>(std::ceil(total_layers / double(per_cycle)));
     int layers_before = 0;  // nominal layers of the finished cycles
+    int cycle_layers = 0;   // n_i of the running cycle
     double height = 0.0;    // m, the runner's height: measured (closed loop) or nominal (open loop)
     laam::BuildObserver obs;
     obs.on_step = [&](laam::BuildStep step, int c, int j, int n) {
@@ -530,10 +540,9 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
       fb.layer = j;
       fb.layers = n;
       cell.cycle = c;
-      int done = layers_before;
-      if (step == laam::BuildStep::Deposit) done += j - 1;
-      if (step == laam::BuildStep::Scan) cell.nominal_top = height + n * h;
-      if (step != laam::BuildStep::Deposit) done += n;
+      if (step == laam::BuildStep::Deposit) cycle_layers = n;
+      if (step == laam::BuildStep::Scan) cell.nominal_top = height + cycle_layers * h;
+      int done = layers_before + (step == laam::BuildStep::Deposit ? j - 1 : cycle_layers);
       if (step == laam::BuildStep::Done) done = total_layers;
       fb.progress = std::min(1.0, done / double(std::max(1, total_layers)));
       server_->publishFeedback(fb);
@@ -580,7 +589,7 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     }
     if (!failure.empty() || cancelled) {
       // Make sure nothing is left running with the beam on, whatever failed.
-      if (bridge_->isServerConnected() && !bridge_->getState().isDone()) {
+      if (bridge_ && bridge_->isServerConnected() && !bridge_->getState().isDone()) {
         bridge_->cancelGoal();
         bridge_->waitForResult(ros::Duration(30.0));
       }

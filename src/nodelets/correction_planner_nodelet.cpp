@@ -12,7 +12,8 @@
 //                              CellSupervisor's step 3)
 // Parameters (see cfg/CorrectionPlanner.cfg for the live-tunable ones and docs/cad_and_planner.md):
 //      ~frame (string, "workpiece"), ~part_file (STL path), ~part_unit_scale (m per STL unit),
-//      ~nominal_height (m), ~section_size ([m, m]), ~section_centre ([m, m]). An unusable
+//      ~nominal_height (m), ~section_size ([m, m]), ~section_centre ([m, m]), ~plan_on_scan (bool:
+//      plan every arriving scan; the cell sets false, the supervisor plans through ~plan_at). An unusable
 //      ~part_file refuses every scan (a report with the reason) rather than guess a section.
 #include <dynamic_reconfigure/server.h>
 #include <laam_correction/CorrectionPlannerConfig.h>
@@ -106,6 +107,7 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     pnh.param<std::string>("frame", frame_, "workpiece");
     pnh.param("nominal_height", nominal_height_, 0.0);
+    pnh.param("plan_on_scan", plan_on_scan_, true);  // plan every scan as it arrives (false: only on request)
     std::string part_file;
     double unit_scale = 1.0;
     pnh.param<std::string>("part_file", part_file, "");
@@ -213,6 +215,7 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       last_scan_ = msg;
+      if (!plan_on_scan_) return;  // the supervisor asks through ~plan_at, with the height it means
       ++cycle_;
     }
     plan(msg);
@@ -431,6 +434,7 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
   std::mutex plan_mutex_;  // serialises planning (scan, service and reconfigure threads)
   laam::PlannerParams params_;
   double nominal_height_ = 0.0;
+  bool plan_on_scan_ = true;
   int cycle_ = 0;
   sensor_msgs::PointCloud2ConstPtr last_scan_;
 

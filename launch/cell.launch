@@ -1,0 +1,92 @@
+<!-- The LAAM cell: every nodelet in one manager (zero-copy), robot_state_publisher, and
+     sim:=true  the controller emulator (separate process, RWS + EGM on loopback), the deposition
+                twin and the scanCONTROL emulator; simulated time from the controller clock;
+     sim:=false the real IRC5 at controller_ip and the Micro-Epsilon driver on /scancontrol_pointcloud.
+       roslaunch laam_correction cell.launch                       (simulated cell)
+       roslaunch laam_correction cell.launch sim:=false controller_ip:=192.168.125.1
+     Then: rosrun laam_correction laam_build   (or the RViz panel). Docs: docs/cell.md. -->
+<launch>
+  <arg name="sim" default="true" doc="true: emulated controller, twin and scanner; false: the real cell"/>
+  <arg name="rviz" default="false" doc="open RViz with rviz/cell.rviz and the operator panel"/>
+  <arg name="controller_ip" default="127.0.0.1" doc="IRC5 address (sim: the emulator on loopback)"/>
+  <arg name="rws_port" default="$(eval 48080 if arg('sim') else 80)" doc="RWS 1.0 HTTP port (IRC5: 80)"/>
+  <arg name="rws_user" default="Default User"/>
+  <arg name="rws_password" default="robotics"/>
+  <arg name="egm_port" default="6510" doc="UDP port the controller's EGM UdpUc device sends to"/>
+  <arg name="time_scale" default="10.0" doc="sim: controller seconds per wall second"/>
+  <arg name="egm_rate" default="50.0" doc="sim: EGM messages per controller second (IRC5: 250)"/>
+  <arg name="output_root" default="$(env HOME)/laam_builds" doc="folder of the build folders"/>
+  <arg name="seed" default="1" doc="sim: scanner noise seed (the twin's seed comes with each build goal)"/>
+  <arg name="profile_rate" default="200.0" doc="sim: scanner profiles per second (controller time)"/>
+  <arg name="manager_threads" default="6"/>
+  <arg name="bridge_config" default="$(find laam_correction)/config/bridge.yaml" doc="RapidBridge parameters (tool, work object, envelope)"/>
+
+  <param name="/use_sim_time" value="$(arg sim)"/>
+  <param name="robot_description" textfile="$(find laam_correction)/urdf/laam_cell.urdf"/>
+  <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher">
+    <param name="publish_frequency" value="50.0"/>  <!-- Hz, fixed joints (static tf anyway) -->
+  </node>
+
+  <group if="$(arg sim)">
+    <!-- Stands in for the IRC5: a separate process speaking RWS 1.0 and EGM, as the real one. -->
+    <node name="abb_controller_emulator" pkg="laam_correction" type="abb_controller_emulator" output="log"
+          args="--port $(arg rws_port) --egm-port $(arg egm_port) --egm-rate $(arg egm_rate)
+                --time-scale $(arg time_scale) --acceleration 0.5 --settle-time 0.025"/>
+  </group>
+
+  <group ns="laam">
+    <node name="laam_manager" pkg="nodelet" type="nodelet" args="manager" output="screen">
+      <param name="num_worker_threads" value="$(arg manager_threads)"/>
+    </node>
+
+    <node name="rapid_bridge" pkg="nodelet" type="nodelet" args="load laam_correction/RapidBridge laam_manager"
+          output="screen">
+      <rosparam command="load" file="$(arg bridge_config)"/>
+      <param name="host" value="$(arg controller_ip)"/>
+      <param name="port" value="$(arg rws_port)"/>
+      <param name="user" value="$(arg rws_user)"/>
+      <param name="password" value="$(arg rws_password)"/>
+      <param name="egm_port" value="$(arg egm_port)"/>
+      <param name="publish_clock" value="$(arg sim)"/>
+      <param name="laser_state_from_egm" value="$(arg sim)"/>  <!-- the emulator's outputs at the EGM rate -->
+    </node>
+
+    <node name="hand_eye_assembler" pkg="nodelet" type="nodelet"
+          args="load laam_correction/HandEyeAssembler laam_manager" output="screen">
+      <rosparam command="load" file="$(find laam_correction)/config/hand_eye.yaml"/>
+      <param name="publish_hand_eye_tf" value="false"/>  <!-- the URDF's tool0_to_scancontrol joint carries it -->
+      <param name="log_dir" value="$(arg output_root)/scans"/>
+    </node>
+
+    <node name="correction_planner" pkg="nodelet" type="nodelet"
+          args="load laam_correction/CorrectionPlanner laam_manager" output="screen">
+      <param name="edge_margin" value="0.001"/>  <!-- m -->
+      <param name="plan_on_scan" value="false"/>  <!-- the supervisor plans through ~plan_at -->
+    </node>
+
+    <node name="supervisor" pkg="nodelet" type="nodelet" args="load laam_correction/CellSupervisor laam_manager"
+          output="screen">
+      <rosparam command="load" file="$(find laam_correction)/config/cell.yaml"/>
+      <param name="output_root" value="$(arg output_root)"/>
+      <param name="twin_ns" value="$(eval '/laam/process_twin' if arg('sim') else '')"/>
+    </node>
+
+    <group if="$(arg sim)">
+      <node name="process_twin" pkg="nodelet" type="nodelet" args="load laam_correction/ProcessTwin laam_manager"
+            output="screen">
+        <rosparam command="load" file="$(find laam_correction)/config/twin.yaml"/>
+        <param name="sample_rate" value="$(eval 2.0 * float(arg('egm_rate')))"/>  <!-- Hz: twice the tf (EGM) rate -->
+      </node>
+      <node name="scanner_emulator" pkg="nodelet" type="nodelet"
+            args="load laam_correction/ScannerEmulator laam_manager" output="screen">
+        <rosparam command="load" file="$(find laam_correction)/config/sensor.yaml"/>
+        <param name="profile_rate" value="$(arg profile_rate)"/>
+        <param name="seed" value="$(arg seed)"/>
+      </node>
+    </group>
+  </group>
+
+  <include if="$(arg rviz)" file="$(find laam_correction)/launch/rviz.launch">
+    <arg name="load_description" value="false"/>
+  </include>
+</launch>
