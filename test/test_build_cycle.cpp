@@ -41,3 +41,17 @@ TEST(BuildCycle, InvalidArguments) {
   EXPECT_THROW(nextCycle(0, 0.004, 0.004, 0.0005, 0.016), std::invalid_argument);
   EXPECT_THROW(nextCycle(1, 0.004, NAN, 0.0005, 0.016), std::invalid_argument);
 }
+
+TEST(BuildCycle, AnOvershootAimsAtTheNextTargetAboveInsteadOfEndingTheBuild) {
+  // Cycle 1 of the 16 mm block ended at 8.7 mm (a large correction): cycle 2's target (8 mm) is
+  // already passed; n_2 = 0 would end the build at 8.7 mm.
+  EXPECT_EQ(laam::nextCycle(1, 0.004, 0.0087, 0.0005, 0.016).next_layers, 0);
+  const laam::CycleUpdate u = laam::nextCycleSkippingReached(1, 0.004, 0.0087, 0.0005, 0.016);
+  EXPECT_NEAR(u.target, 0.012, 1e-12);       // cycle 3's target
+  EXPECT_EQ(u.next_layers, 7);               // (12 - 8.7) / 0.5 = 6.6 -> 7
+  EXPECT_NEAR(u.height_error, 0.004 - 0.0087, 1e-12);
+  // At the part's height nothing more is added.
+  EXPECT_EQ(laam::nextCycleSkippingReached(4, 0.004, 0.0161, 0.0005, 0.016).next_layers, 0);
+  // Above the last target but still a layer short of the top: finish to the top.
+  EXPECT_EQ(laam::nextCycleSkippingReached(3, 0.004, 0.0152, 0.0005, 0.016).next_layers, 2);
+}

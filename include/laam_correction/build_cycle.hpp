@@ -20,4 +20,10 @@ struct CycleUpdate {
 CycleUpdate nextCycle(int cycle, double cycle_height, double actual_height, double layer_height,
                       double total_height);
 
+// As nextCycle, but a part that is already above the next cycle's target (n_{i+1} would be 0
+// while the part is still more than h/2 below its height) aims at the first later cycle target
+// above it instead of ending the build there.
+CycleUpdate nextCycleSkippingReached(int cycle, double cycle_height, double actual_height, double layer_height,
+                                     double total_height);
+
 }  // namespace laam

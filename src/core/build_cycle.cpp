@@ -21,4 +21,16 @@ CycleUpdate nextCycle(int cycle, double cycle_height, double actual_height, doub
   return u;
 }
 
+CycleUpdate nextCycleSkippingReached(int cycle, double cycle_height, double actual_height, double layer_height,
+                                     double total_height) {
+  CycleUpdate u = nextCycle(cycle, cycle_height, actual_height, layer_height, total_height);
+  for (int k = cycle + 1; u.next_layers == 0 && actual_height < total_height - 0.5 * layer_height; ++k) {
+    const CycleUpdate later = nextCycle(k, cycle_height, actual_height, layer_height, total_height);
+    u.target = later.target;
+    u.next_layers = later.next_layers;
+    if (later.target >= total_height) break;
+  }
+  return u;
+}
+
 }  // namespace laam

@@ -162,7 +162,8 @@ BuildOutcome runBuild(const BuildSpec& spec, CellBackend& cell, const BuildObser
     step(BuildStep::Update, cycle, 0, n);
     height = rec.height_after;
     if (spec.correction) {
-      const CycleUpdate u = nextCycle(cycle, spec.cycle_height, height, h, spec.total_height);
+      // An overshoot past the next target must not end the build below the part's height.
+      const CycleUpdate u = nextCycleSkippingReached(cycle, spec.cycle_height, height, h, spec.total_height);
       rec.height_error = u.height_error;
       rec.next_layers = u.next_layers;
       const bool next_is_last = u.target >= spec.total_height - 1e-9;
