@@ -32,10 +32,10 @@ bool fileWith(const std::string& dir, const std::string& needle) {
 
 laam_correction::BuildPartGoal goal(bool correction) {
   laam_correction::BuildPartGoal g;
-  g.part_file = "";         // the supervisor's default block, 10 x 10 x 4 mm in this test
+  g.part_file = "";         // the supervisor's default block, 10 x 10 x 8 mm in this test
   g.layer_height = 0.0005;  // m
-  g.cycle_height = 0.004;   // m: one cycle of 8 layers
-  g.total_height = 0.004;   // m
+  g.cycle_height = 0.004;   // m: cycles of 8 layers; the first one's correction may reach 8 mm
+  g.total_height = 0.008;   // m
   g.correction = correction;
   g.seed = 5;
   return g;
@@ -80,7 +80,7 @@ TEST_F(CellClosedLoop, CorrectionIsPlannedAndExecutedThroughTheBridge) {
   const auto open_result = client_->getResult();
   const auto open = readJson(open_result->output_dir + "/summary.json");
   ASSERT_FALSE(open.is_null()) << "no summary.json in " << open_result->output_dir;
-  ASSERT_EQ(open["cycles"].size(), 1u);
+  ASSERT_EQ(open["cycles"].size(), 2u);
   const double dh_open = open["cycles"][0]["delta_h_m"].get<double>();
   EXPECT_FALSE(open["cycles"][0]["corrected"].get<bool>());
   EXPECT_TRUE(fileWith(open_result->output_dir + "/cycle_01", "scan_after_deposition.pcd"));

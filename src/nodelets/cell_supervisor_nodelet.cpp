@@ -552,7 +552,7 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
       height = spec.correction ? rec.height_after : cell.nominal_top;
       layers_before += rec.nominal_layers;
       so_far.cycles.push_back(rec);
-      const auto ve = volumeError(rec.cycle * hn);
+      const auto ve = volumeError(std::min(rec.cycle * hn, total));  // the nominal part up to this cycle's height
       try {
         record->writeCycle(rec, cell.nominal_top, ve);
       } catch (const std::exception& e) {
