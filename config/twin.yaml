@@ -30,7 +30,11 @@ nominal_center_y: 0.0          # m
 nominal_size_x: 0.030          # m
 nominal_size_y: 0.030          # m
 nominal_height: 0.016          # m (32 layers x 0.5 mm)
-sample_rate: 250.0             # Hz, TCP sampling from tf (0.08 mm apart at 20 mm/s)
+tcp_source: joint_states       # joint_states (KDL forward kinematics, every sample) or tf (latest transform at sample_rate)
+sample_rate: 250.0             # Hz, tcp_source tf only: TCP sampling from tf
+joint_states_topic: /joint_states   # sensor_msgs/JointState (robot + positioner, controller clock); TCP by KDL from robot_description
+robot_description: /robot_description   # parameter holding the URDF (chains root -> tcp_frame, root -> frame_id)
+max_sample_gap: 0.1            # s, a joint-state gap longer than this with the laser on is warned about (chord deposit)
 publish_rate: 5.0              # Hz, height map / cloud publication (only when changed)
 cloud_stride: 5                # cells between points of the RViz cloud (0.5 mm)
 # Offline open-loop simulation only (laam::MotionProfile, not read by the nodelet: on the cell the

@@ -24,7 +24,12 @@
   <param name="/use_sim_time" value="$(arg sim)"/>
   <param name="robot_description" textfile="$(find laam_correction)/urdf/laam_cell.urdf"/>
   <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher">
-    <param name="publish_frequency" value="50.0"/>  <!-- Hz, fixed joints (static tf anyway) -->
+    <!-- Every joint state must become tf: the twin deposits and the assembler places profiles
+         along the TCP path between tf samples. By default robot_state_publisher drops joint states
+         closer than 1/publish_frequency to the last one (at 50 Hz beside a 50 Hz EGM stream that
+         lost most of them and left the twin interpolating over 0.1-3 s chords). -->
+    <param name="publish_frequency" value="1000.0"/>  <!-- Hz, above any EGM rate (max 250 Hz) -->
+    <param name="ignore_timestamp" value="true"/>
   </node>
 
   <group if="$(arg sim)">
@@ -75,7 +80,6 @@
       <node name="process_twin" pkg="nodelet" type="nodelet" args="load laam_correction/ProcessTwin laam_manager"
             output="screen">
         <rosparam command="load" file="$(find laam_correction)/config/twin.yaml"/>
-        <param name="sample_rate" value="$(eval 2.0 * float(arg('egm_rate')))"/>  <!-- Hz: twice the tf (EGM) rate -->
       </node>
       <node name="scanner_emulator" pkg="nodelet" type="nodelet"
             args="load laam_correction/ScannerEmulator laam_manager" output="screen">

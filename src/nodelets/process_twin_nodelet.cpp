@@ -1,6 +1,9 @@
-// ProcessTwin: the deposition twin (laam::DepositionTwin) driven by the robot. It samples the
-// laser TCP from tf (~tcp_frame in ~frame_id) and the laser output from laam_correction/RobotState
-// (laser_on) and deposits along the TCP path between samples while the laser is on. Publishes the
+// ProcessTwin: the deposition twin (laam::DepositionTwin) driven by the robot. Every joint state
+// (robot and positioner, stamped with the controller clock) gives the laser TCP (~tcp_frame) in
+// ~frame_id by forward kinematics of robot_description (KDL); RobotState.laser_on gives the laser
+// switch times; laam::TwinFollower deposits along the TCP path between joint states while the
+// laser is on. Joint states, not tf: robot_state_publisher may drop joint states under load and
+// any dropped sample lays material along a chord (docs/sensing_chain.md). Publishes the
 // surface as laam_correction/HeightMap (latched) and a PointCloud2 for RViz, and answers the
 // integrated absolute volume error against the nominal block (~get_volume_error).
 // Parameters: docs/sensing_chain.md and config/twin.yaml (SI units).
@@ -12,15 +15,19 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
 #include <std_srvs/Trigger.h>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl_parser/kdl_parser.hpp>
+#include <sensor_msgs/JointState.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
-#include <deque>
+#include <map>
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
 #include <sstream>
 
 #include "laam_correction/deposition_twin.hpp"
+#include "laam_correction/twin_follower.hpp"
 
 namespace laam_correction {
 
@@ -54,7 +61,6 @@ class ProcessTwinNodelet : public nodelet::Nodelet {
     nominal_sx_ = pnh.param("nominal_size_x", 0.030);   // m
     nominal_sy_ = pnh.param("nominal_size_y", 0.030);   // m
     nominal_h_ = pnh.param("nominal_height", 0.016);    // m
-    const double sample_rate = pnh.param("sample_rate", 250.0);   // Hz, TCP sampling from tf
     const double publish_rate = pnh.param("publish_rate", 5.0);   // Hz, height map
     cloud_stride_ = std::max(1, pnh.param("cloud_stride", 5));    // cells between cloud points
     try {
@@ -65,35 +71,80 @@ class ProcessTwinNodelet : public nodelet::Nodelet {
       NODELET_FATAL("ProcessTwin: bad parameters: %s", e.what());
       throw;
     }
-    buffer_.reset(new tf2_ros::Buffer(ros::Duration(30.0)));
-    listener_.reset(new tf2_ros::TransformListener(*buffer_, nh));
+    max_gap_ = pnh.param("max_sample_gap", 0.1);  // s: longer joint-state gaps with the laser on are reported
+    follower_.reset(new laam::TwinFollower(twin_.get(), max_gap_));
+    const std::string source = pnh.param<std::string>("tcp_source", "joint_states");
+    if (source != "joint_states" && source != "tf")
+      throw std::runtime_error("ProcessTwin: ~tcp_source must be 'joint_states' or 'tf', not '" + source + "'");
+    if (source == "joint_states") loadKinematics(pnh.param<std::string>("robot_description", "/robot_description"));
     map_pub_ = nh.advertise<laam_correction::HeightMap>(pnh.param<std::string>("height_map_topic", "/laam/twin/height_map"), 1, true);
     cloud_pub_ = nh.advertise<sensor_msgs::PointCloud2>(pnh.param<std::string>("cloud_topic", "/laam/twin/cloud"), 1, true);
-    state_sub_ = nh.subscribe(pnh.param<std::string>("robot_state_topic", "/laam/robot/state"), 100,
+    // Deep queues: every joint state and laser event counts (in-process from the bridge, zero-copy).
+    state_sub_ = nh.subscribe(pnh.param<std::string>("robot_state_topic", "/laam/robot/state"), 1000,
                               &ProcessTwinNodelet::onState, this);
+    if (source == "joint_states") {
+      joint_sub_ = nh.subscribe(pnh.param<std::string>("joint_states_topic", "/joint_states"), 5000,
+                                &ProcessTwinNodelet::onJoints, this, ros::TransportHints().tcpNoDelay());
+    } else {
+      // Latest transform at sample_rate: for setups without joint states (tests, other robots).
+      buffer_.reset(new tf2_ros::Buffer(ros::Duration(30.0)));
+      listener_.reset(new tf2_ros::TransformListener(*buffer_, nh));
+      sample_timer_ = nh.createTimer(ros::Duration(1.0 / pnh.param("sample_rate", 250.0)),  // Hz
+                                     &ProcessTwinNodelet::onSample, this);
+    }
     error_srv_ = pnh.advertiseService("get_volume_error", &ProcessTwinNodelet::onVolumeError, this);
     reset_srv_ = pnh.advertiseService("reset", &ProcessTwinNodelet::onReset, this);
-    sample_timer_ = nh.createTimer(ros::Duration(1.0 / sample_rate), &ProcessTwinNodelet::onSample, this);
     publish_timer_ = nh.createTimer(ros::Duration(1.0 / publish_rate), &ProcessTwinNodelet::onPublish, this);
     publishMap(ros::Time::now());
     NODELET_INFO("ProcessTwin: %d x %d cells of %.3g m in '%s', following '%s'", initial_.width, initial_.height, res,
                  frame_.c_str(), tcp_frame_.c_str());
   }
 
+  // Chains from the tree's root to the TCP and to the map frame (robot + positioner).
+  void loadKinematics(const std::string& param) {
+    std::string urdf;
+    if (!ros::param::get(param, urdf) || urdf.empty())
+      throw std::runtime_error("ProcessTwin: no URDF in parameter " + param);
+    KDL::Tree tree;
+    if (!kdl_parser::treeFromString(urdf, tree)) throw std::runtime_error("ProcessTwin: cannot parse the URDF in " + param);
+    const std::string root = tree.getRootSegment()->first;
+    if (!tree.getChain(root, tcp_frame_, tcp_chain_) || !tree.getChain(root, frame_, map_chain_))
+      throw std::runtime_error("ProcessTwin: no chain from '" + root + "' to '" + tcp_frame_ + "' and '" + frame_ + "' in the URDF");
+    tcp_fk_.reset(new KDL::ChainFkSolverPos_recursive(tcp_chain_));
+    map_fk_.reset(new KDL::ChainFkSolverPos_recursive(map_chain_));
+    for (const KDL::Chain* c : {&tcp_chain_, &map_chain_})
+      for (const auto& seg : c->segments)
+        if (seg.getJoint().getType() != KDL::Joint::None) joint_values_.emplace(seg.getJoint().getName(), 0.0);
+  }
+
+  KDL::Frame fk(const KDL::Chain& chain, KDL::ChainFkSolverPos_recursive& solver) const {
+    KDL::JntArray q(chain.getNrOfJoints());
+    unsigned k = 0;
+    for (const auto& seg : chain.segments)
+      if (seg.getJoint().getType() != KDL::Joint::None) q(k++) = joint_values_.at(seg.getJoint().getName());
+    KDL::Frame f;
+    solver.JntToCart(q, f);
+    return f;
+  }
+
   void onState(const laam_correction::RobotState::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
     const ros::Time t = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
-    if (laser_events_.empty() || laser_events_.back().second != bool(msg->laser_on)) laser_events_.emplace_back(t, msg->laser_on);
+    if (!have_laser_ || last_laser_ != bool(msg->laser_on)) follower_->laserEvent(t.toSec(), msg->laser_on);
+    have_laser_ = true;
+    last_laser_ = msg->laser_on;
   }
 
-  // Laser state at time t from the recorded transitions (off before the first message).
-  bool laserAt(const ros::Time& t) const {
-    bool on = false;
-    for (const auto& e : laser_events_) {
-      if (e.first > t) break;
-      on = e.second;
+  void onJoints(const sensor_msgs::JointState::ConstPtr& msg) {
+    if (msg->name.size() != msg->position.size()) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (std::size_t i = 0; i < msg->name.size(); ++i) {
+      auto it = joint_values_.find(msg->name[i]);
+      if (it != joint_values_.end()) it->second = msg->position[i];
     }
-    return on;
+    const KDL::Frame tcp = fk(tcp_chain_, *tcp_fk_), map = fk(map_chain_, *map_fk_);
+    const KDL::Vector p = map.Inverse() * tcp.p;
+    follow(msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp, laam::Point3(p.x(), p.y(), p.z()));
   }
 
   void onSample(const ros::TimerEvent&) {
@@ -104,36 +155,31 @@ class ProcessTwinNodelet : public nodelet::Nodelet {
       NODELET_WARN_THROTTLE(5.0, "ProcessTwin: no %s -> %s transform yet: %s", frame_.c_str(), tcp_frame_.c_str(), e.what());
       return;
     }
-    const ros::Time t = tf.header.stamp;
-    const laam::Point3 p(tf.transform.translation.x, tf.transform.translation.y, tf.transform.translation.z);
+    const auto& v = tf.transform.translation;
     std::lock_guard<std::mutex> lock(mutex_);
-    if (have_last_ && t > last_t_) {
-      // Split [last_t_, t] at laser transitions; deposit on the "on" parts, TCP interpolated linearly.
-      std::vector<ros::Time> cuts{last_t_};
-      for (const auto& e : laser_events_)
-        if (e.first > last_t_ && e.first < t) cuts.push_back(e.first);
-      cuts.push_back(t);
-      const double T = (t - last_t_).toSec();
-      for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
-        if (!laserAt(cuts[i])) continue;
-        const double a = (cuts[i] - last_t_).toSec() / T, b = (cuts[i + 1] - last_t_).toSec() / T;
-        try {
-          twin_->depositMove(last_p_ + a * (p - last_p_), last_p_ + b * (p - last_p_), cuts[i].toSec(), cuts[i + 1].toSec());
-        } catch (const std::exception& e) {
-          NODELET_ERROR_THROTTLE(5.0, "ProcessTwin: deposit failed: %s", e.what());
-        }
-        dirty_ = true;
-      }
-      // Forget transitions older than the last one before t.
-      while (laser_events_.size() > 1 && laser_events_[1].first <= t) laser_events_.pop_front();
-    } else if (have_last_ && t < last_t_) {
-      NODELET_WARN("ProcessTwin: time jumped back %.3f s (sim restarted?); following from the new time",
-                   (last_t_ - t).toSec());
-      laser_events_.clear();
+    follow(tf.header.stamp, laam::Point3(v.x, v.y, v.z));
+  }
+
+  // Caller holds mutex_.
+  void follow(const ros::Time& t, const laam::Point3& p) {
+    const int gaps = follower_->longGaps();
+    const double deposited = twin_->depositedVolume();
+    laam::TwinFollower::Sample r;
+    try {
+      r = follower_->sample(t.toSec(), p);
+    } catch (const std::exception& e) {
+      NODELET_ERROR_THROTTLE(5.0, "ProcessTwin: deposit failed: %s", e.what());
+      return;
     }
-    last_t_ = t;
-    last_p_ = p;
-    have_last_ = true;
+    if (r == laam::TwinFollower::Sample::TimeJumpedBack) {
+      NODELET_WARN("ProcessTwin: TCP time jumped back (sim restarted?); following from the new time");
+      have_laser_ = false;
+    }
+    if (follower_->longGaps() > gaps)
+      NODELET_WARN_THROTTLE(5.0, "ProcessTwin: %d TCP sample gap(s) longer than %.3f s with the laser on (longest %.3f s): "
+                            "material laid along the chord, the path there is unknown", follower_->longGaps(), max_gap_,
+                            follower_->longestGap());
+    if (twin_->depositedVolume() != deposited) dirty_ = true;
   }
 
   void onPublish(const ros::TimerEvent&) {
@@ -203,8 +249,8 @@ class ProcessTwinNodelet : public nodelet::Nodelet {
       // ~seed is read again: each build sets its powder-flow seed before resetting the twin.
       params_.seed = std::uint32_t(getPrivateNodeHandle().param("seed", int(params_.seed)));
       twin_.reset(new laam::DepositionTwin(initial_, params_));
-      have_last_ = false;
-      laser_events_.clear();
+      follower_.reset(new laam::TwinFollower(twin_.get(), max_gap_));
+      have_laser_ = false;
     }
     publishMap(ros::Time::now());
     res.success = true;
@@ -220,15 +266,17 @@ class ProcessTwinNodelet : public nodelet::Nodelet {
   std::unique_ptr<laam::DepositionTwin> twin_;
   std::unique_ptr<tf2_ros::Buffer> buffer_;
   std::unique_ptr<tf2_ros::TransformListener> listener_;
+  std::unique_ptr<laam::TwinFollower> follower_;
+  double max_gap_ = 0.1;
+  KDL::Chain tcp_chain_, map_chain_;
+  std::unique_ptr<KDL::ChainFkSolverPos_recursive> tcp_fk_, map_fk_;
+  std::map<std::string, double> joint_values_;  // rad (or m), last known
   ros::Publisher map_pub_, cloud_pub_;
-  ros::Subscriber state_sub_;
+  ros::Subscriber state_sub_, joint_sub_;
   ros::ServiceServer error_srv_, reset_srv_;
   ros::Timer sample_timer_, publish_timer_;
   std::mutex mutex_;
-  std::deque<std::pair<ros::Time, bool>> laser_events_;
-  bool have_last_ = false, dirty_ = false;
-  ros::Time last_t_;
-  laam::Point3 last_p_ = laam::Point3::Zero();
+  bool have_laser_ = false, last_laser_ = false, dirty_ = false;
 };
 
 }  // namespace laam_correction
