@@ -17,6 +17,7 @@ endif()
 if(CATKIN_ENABLE_TESTING)
   laam_add_core_gtest(test_deposition_twin test/test_deposition_twin.cpp)
   laam_add_core_gtest(test_twin_follower test/test_twin_follower.cpp)
+  laam_add_core_gtest(test_rapid_twin test/test_rapid_twin.cpp)
 
   laam_add_core_gtest(test_scanner_model test/test_scanner_model.cpp)
 

@@ -43,3 +43,13 @@ tool_inertia: [0.07065, 0.06858, 0.01475]         # kg m^2, ix iy iz about the c
 wobj_ufmec: STN1                                  # mechanical unit of the positioner (RAPID string)
 wobj_oframe: [0.0, 0.0, 0.010]                    # m, workpiece frame in the user frame
 wobj_oframe_orientation: [0.0, 0.0, 0.0, 1.0]     # quaternion [x,y,z,w], identity
+
+# --- laser switching in the print program (docs/rapid.md, "Laser switching") --------------------
+# fine_points: every track starts and ends at a fine point, the laser is switched by SetDO at
+# standstill and dwells fine_point_dwell after switching on (the settle at the track's end fine
+# point is the end dwell). This is the motion the deposition twin was calibrated with
+# (laam::MotionProfile: 0.5 m/s^2, 25 ms at both ends), so the simulated cell builds the
+# paper's open-loop block. trigger: TriggL switches at the path positions and tracks end in a
+# zone (no stop, no dwell): fewer bumps at track ends, faster; the twin is not calibrated for it.
+laser_switching: fine_points      # trigger | fine_points
+fine_point_dwell: 0.025           # s, WaitTime with the laser on before each track (fine_points)

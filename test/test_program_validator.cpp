@@ -147,3 +147,36 @@ TEST(ProgramValidator, ScanProgramNeverSwitchesTheLaserOn) {
   EXPECT_TRUE(r) << r.reason;
   EXPECT_FALSE(validateRapidLaserSwitching(modules, "doLaserOn", 1));
 }
+
+TEST(ProgramValidator, FinePointSwitching) {
+  using LS = RapidPrintOptions::LaserSwitching;
+  RapidPrintOptions o;
+  o.laser_switching = LS::FinePoints;
+  const auto modules = generateRapidPrintProgram(square(), o);
+  auto r = validateRapidLaserSwitching(modules, "doLaserOn", 2, LS::FinePoints);
+  EXPECT_TRUE(r) << r.reason;
+  EXPECT_FALSE(validateRapidLaserSwitching(modules, "doLaserOn", 3, LS::FinePoints));
+  // The trigger rules refuse it (SetDO on), the fine-point rules refuse a trigger program.
+  EXPECT_FALSE(validateRapidLaserSwitching(modules, "doLaserOn", 2, LS::Trigger));
+  EXPECT_FALSE(validateRapidLaserSwitching(generateRapidPrintProgram(square()), "doLaserOn", 2, LS::FinePoints));
+
+  // Switched on while the robot is still moving (the move before is not a fine point).
+  const std::string& t = modules[0].text;
+  const auto on = t.find("    SetDO doLaserOn, 1;");
+  ASSERT_NE(on, std::string::npos);
+  const auto prev = t.rfind("fine,", on);
+  ASSERT_NE(prev, std::string::npos);
+  auto moving = modules;
+  moving[0].text.replace(prev, 5, "z1,");
+  r = validateRapidLaserSwitching(moving, "doLaserOn", 2, LS::FinePoints);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.reason.find("not standing at a fine point"), std::string::npos) << r.reason;
+  // The switch-off removed: the laser would stay on through the travel move.
+  const auto off = t.find("    SetDO doLaserOn, 0;", on);
+  ASSERT_NE(off, std::string::npos);
+  auto stays_on = modules;
+  stays_on[0].text.erase(off, std::string("    SetDO doLaserOn, 0;\n").size());
+  r = validateRapidLaserSwitching(stays_on, "doLaserOn", 2, LS::FinePoints);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.reason.find("only MoveL"), std::string::npos) << r.reason;
+}

@@ -662,6 +662,35 @@ TEST(RapidWriterRules, TriggEquipAndProcessOutputs) {
   EXPECT_EQ(ex.moves[ex.moves.size() - 2].speed_mm_s, 25.0);
 }
 
+TEST(RapidWriterRules, FinePointSwitchingStopsAtBothTrackEndsWithTheLaserOn) {
+  const ToolPath path = twoTrackPath();
+  laam::RapidPrintOptions o;
+  o.laser_switching = laam::RapidPrintOptions::LaserSwitching::FinePoints;
+  o.fine_point_dwell = 0.025;
+  const auto modules = laam::generateRapidPrintProgram(path, o);
+  EXPECT_TRUE(allStaticViolations(modules).empty()) << join(allStaticViolations(modules));
+  const Execution ex = execute(modules);
+  ASSERT_TRUE(ex.errors.empty()) << join(ex.errors);
+  expectExecutesPath(ex, path, "doLaserOn");
+  const std::string& t = modules[0].text;
+  EXPECT_EQ(countOccurrences(t, "TriggL"), 0u);
+  EXPECT_EQ(countOccurrences(t, "triggdata"), 0u);
+  EXPECT_EQ(countOccurrences(t, "SetDO doLaserOn, 1;\n    WaitTime 0.025;\n    MoveL"), 2u) << t;
+  // Every laser-on move starts after a fine point and ends in one.
+  for (std::size_t i = 1; i < ex.moves.size(); ++i)
+    if (ex.moves[i].outputs.at("doLaserOn") == 1) {
+      EXPECT_EQ(ex.moves[i - 1].zone, "fine") << ex.moves[i].target;
+      EXPECT_EQ(ex.moves[i].zone, "fine") << ex.moves[i].target;
+    }
+  EXPECT_EQ(ex.outputs.at("doLaserOn"), 0);
+  // Lags belong to triggers.
+  o.laser_on_lag = 0.01;
+  EXPECT_THROW(laam::generateRapidPrintProgram(path, o), std::invalid_argument);
+  o.laser_on_lag = 0.0;
+  o.fine_point_dwell = -1.0;
+  EXPECT_THROW(laam::generateRapidPrintProgram(path, o), std::invalid_argument);
+}
+
 TEST(RapidWriterRules, TravelSegmentSpeedOption) {
   ToolPath p = twoTrackPath();
   p.segments[1].speed = 0.03;

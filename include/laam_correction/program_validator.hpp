@@ -55,10 +55,15 @@ ValidationResult validateApproachRetract(const ToolPath& path, double approach_h
 // starts a new track).
 std::size_t countDepositionTracks(const ToolPath& path);
 
-// Checks the generated modules against the path: laser switched on `expected_tracks` times by
-// TriggL ... trLaserOn, off as often by trLaserOff, never by SetDO <laser_output>, 1.
-ValidationResult validateRapidLaserSwitching(const std::vector<RapidModule>& modules,
-                                             const std::string& laser_output,
-                                             std::size_t expected_tracks);
+// Checks the generated modules against the path.
+// Trigger: laser switched on `expected_tracks` times by TriggL ... trLaserOn, off as often by
+// trLaserOff, never by SetDO <laser_output>, 1.
+// FinePoints: `SetDO <laser_output>, 1` exactly `expected_tracks` times, never a laser trigger;
+// after each switch-on only an optional WaitTime and MoveL instructions until
+// `SetDO <laser_output>, 0`, which directly follows a MoveL ending in `fine` (the robot stands
+// still when the laser switches), all inside one routine.
+ValidationResult validateRapidLaserSwitching(
+    const std::vector<RapidModule>& modules, const std::string& laser_output, std::size_t expected_tracks,
+    RapidPrintOptions::LaserSwitching switching = RapidPrintOptions::LaserSwitching::Trigger);
 
 }  // namespace laam

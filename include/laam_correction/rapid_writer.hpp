@@ -107,6 +107,17 @@ struct RapidPrintOptions : RapidCommonOptions {
   double process_settle_time = 0.0;  // s, WaitTime after switching the process outputs on
   // false: travel (laser-off) segments move at travel_speed. true: at their own segment speed.
   bool travel_uses_segment_speed = false;
+  // How the laser is switched:
+  //  Trigger    - TriggL + TriggIO/TriggEquip at the path positions; a track ends in `zone`
+  //               (no stop), so its end is "flying".
+  //  FinePoints - SetDO at standstill: the track start is a fine point, then `SetDO on`,
+  //               `WaitTime fine_point_dwell`, the track; the track end is a fine point (the robot
+  //               stops and settles with the laser on), then `SetDO off`. Every track then has
+  //               the trapezoidal speed profile and the dwell of laam::MotionProfile, which the
+  //               deposition twin was calibrated with (docs/rapid.md).
+  enum class LaserSwitching { Trigger, FinePoints };
+  LaserSwitching laser_switching = LaserSwitching::Trigger;
+  double fine_point_dwell = 0.025;  // s, FinePoints: WaitTime with the laser on before each track
 };
 
 // One straight scan pass of the sensor TCP, workpiece frame, metres.

@@ -139,11 +139,79 @@ std::size_t countDepositionTracks(const ToolPath& path) {
   return tracks;
 }
 
+namespace {
+
+// Statements of a module, comments removed and trimmed, with their 1-based line numbers.
+std::vector<std::pair<std::size_t, std::string>> statements(const RapidModule& m) {
+  std::vector<std::pair<std::size_t, std::string>> out;
+  std::istringstream lines(m.text);
+  std::string line;
+  std::size_t number = 0;
+  while (std::getline(lines, line)) {
+    ++number;
+    bool in_string = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      if (line[i] == '"') in_string = !in_string;
+      if (line[i] == '!' && !in_string) {
+        line.resize(i);
+        break;
+      }
+    }
+    const auto b = line.find_first_not_of(" \t"), e = line.find_last_not_of(" \t\r");
+    if (b != std::string::npos) out.emplace_back(number, line.substr(b, e - b + 1));
+  }
+  return out;
+}
+
+ValidationResult validateFinePointSwitching(const std::vector<RapidModule>& modules, const std::string& laser_output,
+                                            std::size_t expected_tracks) {
+  const auto flags = std::regex::ECMAScript | std::regex::icase;
+  const std::regex set_on("^SetDO\\s+" + laser_output + "\\s*,\\s*1\\s*;", flags);
+  const std::regex set_off("^SetDO\\s+" + laser_output + "\\s*,\\s*0\\s*;", flags);
+  const std::regex trigger("\\btrLaser(On|Off)\\b|\\\\DOp\\s*:=\\s*" + laser_output + "\\b", flags);
+  const std::regex wait("^WaitTime\\s+[0-9.]+\\s*;", flags);
+  const std::regex move("^MoveL\\s", flags);
+  const std::regex fine_move("^MoveL\\s.*,\\s*fine\\s*,", flags);
+  std::size_t n_on = 0;
+  for (const RapidModule& m : modules) {
+    const auto st = statements(m);
+    for (std::size_t i = 0; i < st.size(); ++i) {
+      const std::string where = "module " + m.name + " line " + std::to_string(st[i].first);
+      if (std::regex_search(st[i].second, trigger))
+        return reject(where + " switches " + laser_output + " by a trigger, but the program uses fine-point switching");
+      if (!std::regex_search(st[i].second, set_on)) continue;
+      ++n_on;
+      if (i == 0 || !std::regex_search(st[i - 1].second, fine_move))
+        return reject(where + " switches " + laser_output + " on where the robot is not standing at a fine point");
+      std::size_t j = i + 1;
+      if (j < st.size() && std::regex_search(st[j].second, wait)) ++j;
+      std::size_t moves = 0;
+      for (; j < st.size() && std::regex_search(st[j].second, move); ++j) ++moves;
+      if (moves == 0 || j >= st.size() || !std::regex_search(st[j].second, set_off))
+        return reject(where + ": after switching " + laser_output + " on, only MoveL instructions may follow until it is "
+                      "switched off in the same routine");
+      if (!std::regex_search(st[j - 1].second, fine_move))
+        return reject("module " + m.name + " line " + std::to_string(st[j].first) + " switches " + laser_output +
+                      " off after a move that does not end in a fine point");
+      i = j;
+    }
+  }
+  if (n_on != expected_tracks)
+    return reject("the RAPID program switches the laser on " + std::to_string(n_on) + " times, but the path has " +
+                  std::to_string(expected_tracks) + " deposition tracks");
+  return {};
+}
+
+}  // namespace
+
 ValidationResult validateRapidLaserSwitching(const std::vector<RapidModule>& modules,
                                              const std::string& laser_output,
-                                             std::size_t expected_tracks) {
+                                             std::size_t expected_tracks,
+                                             RapidPrintOptions::LaserSwitching switching) {
   if (!isValidRapidIdentifier(laser_output))
     return reject("laser output '" + laser_output + "' is not a RAPID identifier");
+  if (switching == RapidPrintOptions::LaserSwitching::FinePoints)
+    return validateFinePointSwitching(modules, laser_output, expected_tracks);
   // RAPID is case-insensitive; statements are matched per line with comments removed (the
   // writer puts every statement on one line).
   const auto flags = std::regex::ECMAScript | std::regex::icase;

@@ -226,6 +226,8 @@ struct Program {
   std::vector<std::string> off_outputs;      // SetDO 0 at the start and end of main, in order
   std::vector<std::string> process_outputs;  // SetDO 1 after the approach
   double settle_time = 0.0;                  // s
+  bool fine_point_switching = false;         // SetDO at fine points instead of triggers
+  double fine_point_dwell = 0.0;             // s, WaitTime after switching on at a fine point
 };
 
 std::string speedNameFor(std::vector<std::pair<std::string, double>>& speeds,
@@ -345,7 +347,8 @@ std::vector<RapidModule> emit(Program& prog) {
   }
   // Fine rule: the last move of the path and every move right before a switch-on.
   std::vector<bool> fine(n, false);
-  for (std::size_t i = 0; i < n; ++i) fine[i] = (i + 1 == n) || moves[i + 1].run_start;
+  for (std::size_t i = 0; i < n; ++i)
+    fine[i] = (i + 1 == n) || moves[i + 1].run_start || (prog.fine_point_switching && moves[i].run_end);
 
   // Routines of at most L moves; modules of at most M robtargets (the first module also holds
   // the approach and retract targets).
@@ -506,8 +509,8 @@ std::vector<RapidModule> emit(Program& prog) {
       text += "  LOCAL CONST speeddata " + s + ":=[" + formatRapidFixed(speed_value[s] * 1000.0, 3) +
               kSpeedTail + ";\n";
     }
-    if (uses_on) text += "  LOCAL VAR triggdata " + prog.trig_on + ";\n";
-    if (uses_off) text += "  LOCAL VAR triggdata " + prog.trig_off + ";\n";
+    if (uses_on && !prog.fine_point_switching) text += "  LOCAL VAR triggdata " + prog.trig_on + ";\n";
+    if (uses_off && !prog.fine_point_switching) text += "  LOCAL VAR triggdata " + prog.trig_off + ";\n";
     if (m == 0) {
       text += "  LOCAL CONST robtarget " + approach_name + ":=" + robtargetText(approach, o.target) + ";\n";
       text += "  LOCAL CONST robtarget " + retract_name + ":=" + robtargetText(retract, o.target) + ";\n";
@@ -557,13 +560,22 @@ std::vector<RapidModule> emit(Program& prog) {
         r_off = r_off || moves[i].run_end;
       }
       // Trigger set-up in every routine that uses it, so each routine is self-contained.
-      if (r_on) text += "    " + triggText(prog.trig_on, true, prog.on_lag, prog.switched_output, 1) + "\n";
-      if (r_off) text += "    " + triggText(prog.trig_off, false, prog.off_lag, prog.switched_output, 0) + "\n";
+      if (r_on && !prog.fine_point_switching) text += "    " + triggText(prog.trig_on, true, prog.on_lag, prog.switched_output, 1) + "\n";
+      if (r_off && !prog.fine_point_switching) text += "    " + triggText(prog.trig_off, false, prog.off_lag, prog.switched_output, 0) + "\n";
       for (std::size_t i = rt.first; i < rt.last; ++i) {
         const Move& mv = moves[i];
         if (!mv.comment.empty()) appendComment(text, "    ", mv.comment, "move comment");
         const std::string zone = fine[i] ? "fine" : o.zone;
-        if (mv.on && (mv.run_start || mv.run_end)) {
+        if (prog.fine_point_switching && mv.on) {
+          // The previous move ended in a fine point: switch on at standstill, dwell, move; the
+          // run's last move ends in a fine point, then switch off.
+          if (mv.run_start) {
+            text += "    SetDO " + prog.switched_output + ", 1;\n";
+            if (prog.fine_point_dwell > 0.0) text += "    WaitTime " + formatRapidFixed(prog.fine_point_dwell, 3) + ";\n";
+          }
+          text += "    MoveL " + targetName(i) + ", " + mv.speed + ", " + zone + ", " + tool_wobj + "\n";
+          if (mv.run_end) text += "    SetDO " + prog.switched_output + ", 0;\n";
+        } else if (mv.on && (mv.run_start || mv.run_end)) {
           std::string trig = mv.run_start ? prog.trig_on : prog.trig_off;
           if (mv.run_start && mv.run_end) trig += " \\T2:=" + prog.trig_off;
           text += "    TriggL " + targetName(i) + ", " + mv.speed + ", " + trig + ", " + zone + ", " +
@@ -649,6 +661,11 @@ std::vector<RapidModule> generateRapidPrintProgram(const ToolPath& path,
     fail("laser_off_lag must be finite and within +-1 s");
   }
   requireNonNegative(options.process_settle_time, kMaxSettleTime, "process_settle_time", "s");
+  requireNonNegative(options.fine_point_dwell, kMaxSettleTime, "fine_point_dwell", "s");
+  const bool fine_points = options.laser_switching == RapidPrintOptions::LaserSwitching::FinePoints;
+  if (fine_points && (options.laser_on_lag != 0.0 || options.laser_off_lag != 0.0)) {
+    fail("laser_on_lag / laser_off_lag need laser_switching Trigger (SetDO at a fine point has no lag)");
+  }
 
   Program prog;
   prog.options = &options;
@@ -663,6 +680,8 @@ std::vector<RapidModule> generateRapidPrintProgram(const ToolPath& path,
                           options.process_outputs.end());
   prog.process_outputs = options.process_outputs;
   prog.settle_time = options.process_settle_time;
+  prog.fine_point_switching = fine_points;
+  prog.fine_point_dwell = options.fine_point_dwell;
 
   std::map<long long, std::string> print_speeds, travel_speeds;
   // vLaamTravel first so that it is declared first.
@@ -720,12 +739,17 @@ std::vector<RapidModule> generateRapidPrintProgram(const ToolPath& path,
                         std::to_string(tracks) + "; moves: " + std::to_string(prog.moves.size()) + ".");
   prog.header.push_back("Laser-on length " + mm(on_length) + " mm, travel length " + mm(off_length) +
                         " mm (segments only).");
-  std::string laser = options.laser_on_lag == 0.0 && options.laser_off_lag == 0.0
-                          ? "TriggIO"
-                          : "TriggEquip (lag on " + formatRapidFixed(options.laser_on_lag, 3) +
-                                " s, off " + formatRapidFixed(options.laser_off_lag, 3) + " s)";
-  prog.header.push_back("Laser output " + options.laser_output + " switched on path positions by " +
-                        laser + " + TriggL.");
+  if (prog.fine_point_switching) {
+    prog.header.push_back("Laser output " + options.laser_output + " switched by SetDO at fine points (dwell " +
+                          formatRapidFixed(options.fine_point_dwell, 3) + " s after switching on).");
+  } else {
+    std::string laser = options.laser_on_lag == 0.0 && options.laser_off_lag == 0.0
+                            ? "TriggIO"
+                            : "TriggEquip (lag on " + formatRapidFixed(options.laser_on_lag, 3) +
+                                  " s, off " + formatRapidFixed(options.laser_off_lag, 3) + " s)";
+    prog.header.push_back("Laser output " + options.laser_output + " switched on path positions by " +
+                          laser + " + TriggL.");
+  }
   return emit(prog);
 }
 

@@ -251,6 +251,14 @@ void RapidBridgeNodelet::loadParameters(ros::NodeHandle& pnh) {
   pnh.param("laser_on_lag", print_options_.laser_on_lag, 0.0);    // s
   pnh.param("laser_off_lag", print_options_.laser_off_lag, 0.0);  // s
   pnh.param<std::string>("laser_output", print_options_.laser_output, "doLaserOn");
+  // "trigger": TriggL switches at path positions, flying track ends; "fine_points": SetDO at
+  // standstill, a fine point and a dwell at both track ends (docs/rapid.md).
+  const std::string switching = pnh.param<std::string>("laser_switching", "trigger");
+  if (switching == "fine_points")
+    print_options_.laser_switching = laam::RapidPrintOptions::LaserSwitching::FinePoints;
+  else if (switching != "trigger")
+    throw std::invalid_argument("RapidBridge: ~laser_switching must be 'trigger' or 'fine_points', not '" + switching + "'");
+  pnh.param("fine_point_dwell", print_options_.fine_point_dwell, print_options_.fine_point_dwell);  // s
   pnh.param<std::string>("scan_trigger_output", scan_options_.scan_trigger_output, "doScanTrigger");
   pnh.param("scan_speed", scan_options_.scan_speed, scan_options_.scan_speed);  // m/s
   // Tool and work object of the generated RAPID (docs/rapid_bridge.md, config/bridge.yaml). ABB
@@ -453,7 +461,8 @@ std::string RapidBridgeNodelet::prepareJob(const laam_correction::ToolPath& msg,
   } catch (const std::exception& e) {
     return std::string("RAPID generation failed: ") + e.what();
   }
-  r = laam::validateRapidLaserSwitching(job->modules, print_options_.laser_output, job->tracks);
+  r = laam::validateRapidLaserSwitching(job->modules, print_options_.laser_output, job->tracks,
+                                        print_options_.laser_switching);
   return r ? std::string() : r.reason;
 }
 

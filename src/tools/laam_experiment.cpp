@@ -17,6 +17,7 @@
 #include "laam_correction/build_runner.hpp"
 #include "laam_correction/deposition_twin.hpp"
 #include "laam_correction/plan_json.hpp"
+#include "laam_correction/rapid_twin.hpp"
 
 namespace po = boost::program_options;
 using namespace laam;
@@ -33,10 +34,18 @@ struct Snapshot {
 // samples the height map on the sensor's grid with its noise.
 class TwinCell : public CellBackend {
  public:
-  TwinCell(DepositionTwin& twin, const MotionProfile& motion, double scan_pitch, double noise, std::uint32_t seed)
-      : twin_(twin), motion_(motion), pitch_(scan_pitch), noise_(noise), rng_(seed) {}
+  // rapid == nullptr: the MotionProfile model; else the emulated controller (RAPID writer +
+  // interpreter), as the simulated cell moves.
+  TwinCell(DepositionTwin& twin, const MotionProfile& motion, const RapidMotion* rapid, double scan_pitch, double noise,
+           std::uint32_t seed)
+      : twin_(twin), motion_(motion), pitch_(scan_pitch), noise_(noise), rng_(seed) {
+    if (rapid) {
+      rapid_ = *rapid;
+      task_ = makeRapidTask(rapid_);
+    }
+  }
   void execute(const ToolPath& path, const std::string&) override {
-    time_ = executeToolPath(twin_, path, motion_, time_);
+    time_ = task_ ? executeToolPathThroughRapid(twin_, *task_, path, rapid_, time_) : executeToolPath(twin_, path, motion_, time_);
     // The robot returns to the start between layers: the laser is off for a while and heat
     // decays (the twin's calibration assumes the same pause, OpenLoopBuild::inter_layer_time).
     time_ += inter_layer_time;
@@ -58,6 +67,8 @@ class TwinCell : public CellBackend {
  private:
   DepositionTwin& twin_;
   MotionProfile motion_;
+  RapidMotion rapid_;
+  std::unique_ptr<rapid::RapidTask> task_;
   double pitch_, noise_;
   std::mt19937 rng_;
   double time_ = 0.0;
@@ -199,7 +210,9 @@ int main(int argc, char** argv) {
   double resolution = 1e-4, scan_pitch = 2e-4, noise = 4e-6, fine_dwell = -1.0;
   int layers = 32, per_cycle = 8;
   double edge_margin = 0.001;
-  bool quick = false;
+  bool quick = false, open_only = false;
+  std::string motion_model = "profile", laser_switching = "fine_points";
+  DepositionParams dep;
   Strategy st;
   po::options_description opts(
       "laam_experiment: the paper's block on the twin - open loop, corrected with the paper's planner, and\n"
@@ -213,7 +226,15 @@ int main(int argc, char** argv) {
       "scan-noise", po::value(&noise)->default_value(noise), "scan noise sigma (m); sensor: 4e-6")(
       "edge-margin", po::value(&edge_margin)->default_value(edge_margin), "planner edge margin for delta h (m), both corrected builds")(
       "fine-dwell", po::value(&fine_dwell)->default_value(fine_dwell), "dwell at fine points (s); <0: twin default")(
-      "strategy-only", po::bool_switch(&quick), "build only the strategy part (quick trials)");
+      "strategy-only", po::bool_switch(&quick), "build only the strategy part (quick trials)")(
+      "open-loop-only", po::bool_switch(&open_only), "build only the open-loop part (calibration)")(
+      "motion", po::value(&motion_model)->default_value(motion_model),
+      "robot motion: profile (MotionProfile: fine points, dwell) or rapid (the cell's RAPID program on the emulated controller)")(
+      "laser-switching", po::value(&laser_switching)->default_value(laser_switching),
+      "--motion rapid: fine_points (SetDO at fine points, the cell's config/bridge.yaml) or trigger (TriggL, flying track ends)")(
+      "heat-gain", po::value(&dep.heat_gain)->default_value(dep.heat_gain), "twin heat_gain (1/s)")(
+      "heat-time-constant", po::value(&dep.heat_time_constant)->default_value(dep.heat_time_constant), "twin heat_time_constant (s)")(
+      "catchment", po::value(&dep.catchment_efficiency)->default_value(dep.catchment_efficiency), "twin catchment_efficiency");
   po::options_description sopts("Build strategy of the third build (m, s)");
   sopts.add_options()(
       "nominal-inset", po::value(&st.nominal_inset)->default_value(st.nominal_inset), "nominal hatch on the section shrunk by this (m)")(
@@ -239,17 +260,21 @@ int main(int argc, char** argv) {
     ::mkdir(out_dir.c_str(), 0755);
     const double h = 0.0005, half = 0.020;
     const PolygonWithHoles section = makeRectangle(0, 0, 0.030, 0.030);
-    DepositionParams dep;
     dep.seed = seed;
+    if (motion_model != "profile" && motion_model != "rapid") throw std::invalid_argument("--motion must be profile or rapid");
+    RapidMotion rapid_motion;
+    if (laser_switching == "trigger") rapid_motion.program.laser_switching = RapidPrintOptions::LaserSwitching::Trigger;
+    else if (laser_switching != "fine_points") throw std::invalid_argument("--laser-switching must be fine_points or trigger");
     MotionProfile motion;
     if (fine_dwell >= 0) motion.fine_point_dwell = fine_dwell;
 
     std::vector<std::pair<std::string, Run>> runs = {{"open loop", {}}, {"paper corr.", {}}, {"strategy", {}}};
     for (auto& [name, run] : runs) {
       if (quick && name != "strategy") continue;
+      if (open_only && name != "open loop") continue;
       const auto t0 = std::chrono::steady_clock::now();
       DepositionTwin twin(makeHeightGrid(-half, half, -half, half, resolution, 0.0), dep);
-      TwinCell cell(twin, motion, scan_pitch, noise, seed + 1000);
+      TwinCell cell(twin, motion, motion_model == "rapid" ? &rapid_motion : nullptr, scan_pitch, noise, seed + 1000);
       BuildSpec spec;
       spec.section_at = [&](double) { return std::vector<PolygonWithHoles>{section}; };
       spec.layer_height = h;
@@ -288,7 +313,9 @@ int main(int argc, char** argv) {
     const Run& open = runs[0].second;
     const Run& paper = runs[1].second;
     const Run& strat = runs[2].second;
-    const std::vector<const Run*> built = quick ? std::vector<const Run*>{&strat} : std::vector<const Run*>{&open, &paper, &strat};
+    const std::vector<const Run*> built = quick       ? std::vector<const Run*>{&strat}
+                                          : open_only ? std::vector<const Run*>{&open}
+                                                      : std::vector<const Run*>{&open, &paper, &strat};
     auto label = [&](const Run* r) { return r == &open ? "open loop" : r == &paper ? "paper corr." : "strategy"; };
 
     std::printf("\nThe paper's block (30 x 30 x %.0f mm, %d layers of %.1f mm, scans every %d layers), twin seed %u\n\n",
