@@ -178,5 +178,40 @@ TEST(ProgramValidator, FinePointSwitching) {
   stays_on[0].text.erase(off, std::string("    SetDO doLaserOn, 0;\n").size());
   r = validateRapidLaserSwitching(stays_on, "doLaserOn", 2, LS::FinePoints);
   ASSERT_FALSE(r);
-  EXPECT_NE(r.reason.find("only MoveL"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("on while it is on"), std::string::npos) << r.reason;
+  // A dwell in the middle of a track.
+  auto dwell = modules;
+  const auto mid = dwell[0].text.find("    MoveL", dwell[0].text.find("WaitTime", on));
+  ASSERT_NE(mid, std::string::npos);
+  dwell[0].text.insert(dwell[0].text.find('\n', mid) + 1, "    WaitTime 1.000;\n");
+  r = validateRapidLaserSwitching(dwell, "doLaserOn", 2, LS::FinePoints);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.reason.find("middle of a track"), std::string::npos) << r.reason;
+}
+
+TEST(ProgramValidator, FinePointSwitchingAcrossRoutinesAndTracksWithoutTravel) {
+  // Tracks meeting end to start (no travel between them) and routines split every 5 moves: a
+  // track may start a routine, right after the previous routine's fine point, or follow a
+  // switch-off at the same standstill.
+  using LS = RapidPrintOptions::LaserSwitching;
+  ToolPath p;
+  for (int k = 0; k < 12; ++k) {
+    const double y = 0.002 * k;
+    p.segments.push_back(seg(0.0, y, 0.02, y, true));
+    p.segments.push_back(seg(0.02, y, 0.02, y, false));  // zero length: ends the track in place
+    p.segments.push_back(seg(0.02, y, 0.0, y + 0.002, false, 0.05));
+  }
+  RapidPrintOptions o;
+  o.laser_switching = LS::FinePoints;
+  o.max_targets_per_routine = 5;
+  const auto modules = generateRapidPrintProgram(p, o);
+  auto r = validateRapidLaserSwitching(modules, "doLaserOn", countDepositionTracks(p), LS::FinePoints);
+  EXPECT_TRUE(r) << r.reason << "\n" << modules[0].text;
+  ToolPath q;  // two tracks, end to start, split by a zero-length laser-off segment
+  q.segments = {seg(0.0, 0.0, 0.01, 0.0, true), seg(0.01, 0.0, 0.01, 0.0, false), seg(0.01, 0.0, 0.02, 0.0, true)};
+  const auto qm = generateRapidPrintProgram(q, o);
+  ASSERT_NE(qm[0].text.find("SetDO doLaserOn, 0;\n    ! Track 2, layer 0.\n    SetDO doLaserOn, 1;"), std::string::npos)
+      << qm[0].text;
+  r = validateRapidLaserSwitching(qm, "doLaserOn", 2, LS::FinePoints);
+  EXPECT_TRUE(r) << r.reason;
 }

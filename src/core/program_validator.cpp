@@ -165,37 +165,53 @@ std::vector<std::pair<std::size_t, std::string>> statements(const RapidModule& m
 
 ValidationResult validateFinePointSwitching(const std::vector<RapidModule>& modules, const std::string& laser_output,
                                             std::size_t expected_tracks) {
+  // Statements in text order across modules: the writer emits routines in the order they are
+  // called, so the previous motion instruction in the text is the previous one executed.
   const auto flags = std::regex::ECMAScript | std::regex::icase;
   const std::regex set_on("^SetDO\\s+" + laser_output + "\\s*,\\s*1\\s*;", flags);
   const std::regex set_off("^SetDO\\s+" + laser_output + "\\s*,\\s*0\\s*;", flags);
   const std::regex trigger("\\btrLaser(On|Off)\\b|\\\\DOp\\s*:=\\s*" + laser_output + "\\b", flags);
   const std::regex wait("^WaitTime\\s+[0-9.]+\\s*;", flags);
-  const std::regex move("^MoveL\\s", flags);
-  const std::regex fine_move("^MoveL\\s.*,\\s*fine\\s*,", flags);
-  std::size_t n_on = 0;
+  const std::regex motion("^(MoveL|MoveJ|MoveAbsJ|MoveC|TriggL|TriggJ|TriggC)\\s", flags);
+  const std::regex linear("^MoveL\\s", flags);
+  const std::regex fine("^Move(L|J|AbsJ)\\s.*,\\s*fine\\s*,", flags);
+  const std::regex structure("^(PROC|LOCAL\\s+PROC|ENDPROC|MODULE|ENDMODULE)\\b", flags);
+  std::size_t n_on = 0, moves = 0;
+  bool on = false, may_wait = false;
+  std::string last_motion;
+  std::string where;
   for (const RapidModule& m : modules) {
-    const auto st = statements(m);
-    for (std::size_t i = 0; i < st.size(); ++i) {
-      const std::string where = "module " + m.name + " line " + std::to_string(st[i].first);
-      if (std::regex_search(st[i].second, trigger))
+    for (const auto& [line, text] : statements(m)) {
+      where = "module " + m.name + " line " + std::to_string(line);
+      if (std::regex_search(text, trigger))
         return reject(where + " switches " + laser_output + " by a trigger, but the program uses fine-point switching");
-      if (!std::regex_search(st[i].second, set_on)) continue;
-      ++n_on;
-      if (i == 0 || !std::regex_search(st[i - 1].second, fine_move))
-        return reject(where + " switches " + laser_output + " on where the robot is not standing at a fine point");
-      std::size_t j = i + 1;
-      if (j < st.size() && std::regex_search(st[j].second, wait)) ++j;
-      std::size_t moves = 0;
-      for (; j < st.size() && std::regex_search(st[j].second, move); ++j) ++moves;
-      if (moves == 0 || j >= st.size() || !std::regex_search(st[j].second, set_off))
-        return reject(where + ": after switching " + laser_output + " on, only MoveL instructions may follow until it is "
-                      "switched off in the same routine");
-      if (!std::regex_search(st[j - 1].second, fine_move))
-        return reject("module " + m.name + " line " + std::to_string(st[j].first) + " switches " + laser_output +
-                      " off after a move that does not end in a fine point");
-      i = j;
+      if (std::regex_search(text, set_on)) {
+        if (on) return reject(where + " switches " + laser_output + " on while it is on");
+        if (!std::regex_search(last_motion, fine))
+          return reject(where + " switches " + laser_output + " on where the robot is not standing at a fine point");
+        on = may_wait = true;
+        moves = 0;
+        ++n_on;
+      } else if (std::regex_search(text, set_off)) {
+        if (on && (moves == 0 || !std::regex_search(last_motion, fine)))
+          return reject(where + " switches " + laser_output + " off after a move that does not end in a fine point");
+        on = false;
+      } else if (std::regex_search(text, motion)) {
+        if (on && !std::regex_search(text, linear))
+          return reject(where + ": only MoveL may move the robot while " + laser_output + " is on");
+        last_motion = text;
+        if (on) ++moves;
+        may_wait = false;
+      } else if (on && std::regex_search(text, wait)) {
+        if (!may_wait) return reject(where + " waits with " + laser_output + " on in the middle of a track");
+        may_wait = false;
+      } else if (on && !std::regex_search(text, structure)) {
+        return reject(where + ": after switching " + laser_output + " on, only MoveL instructions may follow until "
+                      "it is switched off");
+      }
     }
   }
+  if (on) return reject(where + ": the program ends with " + laser_output + " on");
   if (n_on != expected_tracks)
     return reject("the RAPID program switches the laser on " + std::to_string(n_on) + " times, but the path has " +
                   std::to_string(expected_tracks) + " deposition tracks");
