@@ -22,5 +22,13 @@ print_speed: 0.02               # m/s, nominal deposition speed (Table 1: 20 mm/
 travel_speed: 0.05              # m/s, laser-off moves
 min_on_length: 0.0              # m, shorter laser-on pieces of nominal layers are travelled with the laser off
 hatch_angles: [0.0]             # rad, hatch direction per layer, cycled (one direction, as the twin was calibrated)
+# Build strategy, read at every goal (defaults: the paper's method; config/strategy_tuned.yaml
+# holds the set tuned on the twin, docs/experiment.md). The planner's strategy parameters
+# (region_inset, end_trim, track_stride, alternate_hatch) are its own, live-tunable.
+nominal_edge_inset: 0.0         # m, nominal hatch on the section shrunk by this (0: the paper)
+nominal_track_stride: 1         # count, nominal lines in this many interleaved passes (1: the paper's zigzag)
+correction_rounds: 1            # count, plan-correct-measure rounds per cycle (1: the paper)
+final_fill_to_top: false        # last cycle: correction planes end at the part's final height (nearest layer)
+final_peaks_below_top: false    # last cycle: only as many nominal layers as keep the peaks below the top
 voxel_size: 0.0003              # m, voxel grid when measuring H_a after a correction (as the planner)
 edge_margin: 0.001              # m, edge band left out of H_a and delta h (as the planner's edge_margin)

@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # The main job: the paper's experiment (Sec. 4) on the simulated cell. Sets up (Debian packages +
 # build), starts cell.launch (controller emulator, RAPID bridge, deposition twin, scanner emulator,
-# hand-eye assembler, correction planner, supervisor), builds the 30 x 30 x 16 mm block twice with
-# the same seed through the /laam/build action - open loop, then with in-process correction (32
-# layers of 0.5 mm, scans every 8 layers) - and compares them with the paper:
+# hand-eye assembler, correction planner, supervisor), builds the 30 x 30 x 16 mm block three
+# times with the same seed through the /laam/build action - open loop, with the paper's in-process
+# correction, and with correction and the build strategy tuned on the twin (config/
+# strategy_tuned.yaml); 32 layers of 0.5 mm, scans every 8 layers - and compares them with the paper:
 #   out/comparison.md         the table beside the paper's (also printed)
 #   out/surfaces_per_cycle.png, out/xz_profiles.png   the figures (like the paper's Figs. 15, 17)
-#   out/builds/<date>_open_loop/, out/builds/<date>_corrected/   every cycle's scan, plan, RAPID, report
+#   out/builds/<date>_open_loop/, out/builds/<date>_corrected/ (x2)   every cycle's scan, plan, RAPID, report
 # Environment: LAAM_TIME_SCALE (controller s per wall s, default 10), LAAM_SEED (default 1),
 # LAAM_DEMO_HEIGHT (m, default 0.016; e.g. 0.004 for a one-cycle try).
 set -euo pipefail
@@ -40,8 +41,11 @@ run_build() {  # $1 = label, then laam_build flags; prints the build folder on t
   rosrun laam_correction laam_build --quiet --seed "$SEED" --total-height "$HEIGHT" "$@" | tee "$OUT/$label.txt" >&2
   sed -n 's/^ build record: //p' "$OUT/$label.txt" | tail -1
 }
-OPEN=$(run_build open_loop --no-correction)
-CORR=$(run_build corrected)
-[[ -d "$OPEN" && -d "$CORR" ]] || { echo "demo: a build did not finish (see $OUT/cell.log)" >&2; exit 1; }
-rosrun laam_correction laam_report --build "$OPEN" --build "$CORR" --label "open loop" --label corrected --out "$OUT"
+CFG="$(rospack find laam_correction)/config"
+OPEN=$(run_build open_loop --no-correction --strategy "$CFG/strategy_paper.yaml")
+CORR=$(run_build corrected_paper --strategy "$CFG/strategy_paper.yaml")
+TUNED=$(run_build corrected_tuned --strategy "$CFG/strategy_tuned.yaml")
+[[ -d "$OPEN" && -d "$CORR" && -d "$TUNED" ]] || { echo "demo: a build did not finish (see $OUT/cell.log)" >&2; exit 1; }
+rosrun laam_correction laam_report --build "$OPEN" --build "$CORR" --build "$TUNED" \
+  --label "open loop" --label "corrected (paper)" --label "corrected (tuned)" --out "$OUT"
 echo "demo: wrote $OUT/comparison.md, $OUT/surfaces_per_cycle.png, $OUT/xz_profiles.png"

@@ -50,10 +50,12 @@ TEST(BuildRecord, WritesEveryCycleAsItHappensAndASummary) {
   info.cycle_height = 0.004;
   info.total_height = 0.016;
   info.seed = 7;
+  info.strategy = {{"nominal_track_stride", 3}};
   laam::BuildRecord rec(root, info, "20261213-010203");
   EXPECT_EQ(rec.dir(), root + "/20261213-010203_corrected_run");
   EXPECT_EQ(readJson(rec.dir() + "/build.json")["seed"], 7);
   EXPECT_DOUBLE_EQ(readJson(rec.dir() + "/build.json")["layer_height_m"].get<double>(), 0.0005);
+  EXPECT_EQ(readJson(rec.dir() + "/build.json")["strategy"]["nominal_track_stride"], 3);
 
   laam::Cloud c;
   c.push_back(pcl::PointXYZ(0.001f, 0.002f, 0.004f));

@@ -24,6 +24,7 @@ struct BuildInfo {
   double total_height = 0.0;      // m
   bool correction = true;
   unsigned seed = 0;
+  nlohmann::json strategy = nlohmann::json::object();  // build strategy parameters (build.json)
 };
 
 // Report of one finished cycle as written to cycle_NN/report.json and summary.json.

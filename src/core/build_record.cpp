@@ -79,6 +79,7 @@ BuildRecord::BuildRecord(const std::string& root, const BuildInfo& info, const s
                             {"total_height_m", info.total_height},
                             {"correction", info.correction},
                             {"seed", info.seed},
+                            {"strategy", info.strategy},
                             {"started", timestamp}};
   writeFile("build.json", j.dump(1) + "\n");
 }

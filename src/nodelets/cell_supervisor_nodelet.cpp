@@ -163,7 +163,7 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     }
     laam::CorrectionPlan plan(const laam::Cloud&, const laam::PolygonWithHoles&, const laam::PlannerParams& params,
                               int c) override {
-      return s_.planScan(scan_stamp_, nominal_top, c, params.max_top, record_);
+      return s_.planScan(scan_stamp_, nominal_top, c, params, record_);
     }
     int cycle = 1;
     double layer_height = 0.0005;
@@ -357,8 +357,11 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     return cloud;
   }
 
-  laam::CorrectionPlan planScan(const ros::Time& stamp, double nominal_top, int cycle, double max_top,
+  // `params`: what the build runner decides per cycle (max_top, anchor_top, fill_to_nearest); the
+  // rest are the planner's own live parameters.
+  laam::CorrectionPlan planScan(const ros::Time& stamp, double nominal_top, int cycle, const laam::PlannerParams& params,
                                 laam::BuildRecord* record) {
+    const double max_top = params.max_top;
     laam_correction::PlanCorrection srv;
     srv.request.scan_stamp = stamp;
     srv.request.scan_wait = scan_wait_;
@@ -370,6 +373,8 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     srv.request.part_unit_scale = 1.0;  // the build's copy of the part is in metres
     srv.request.cycle = cycle;
     srv.request.max_top = std::isfinite(max_top) ? max_top : 0.0;
+    srv.request.anchor_top = params.anchor_top;
+    srv.request.fill_to_nearest = params.fill_to_nearest;
     if (!plan_at_.exists() && !plan_at_.waitForExistence(ros::Duration(connect_timeout_)))
       throw std::runtime_error("the correction planner (" + planner_ns_ + "/plan_at) is not running");
     if (!plan_at_.call(srv)) throw std::runtime_error("the call to " + planner_ns_ + "/plan_at failed");
@@ -470,8 +475,51 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
                    std::to_string(part->min().z()) + " m");
     if (total > part_height + 1e-9) return abort("total_height exceeds the part's height");
 
+    // Build strategy (docs/cell.md, config/strategy_tuned.yaml): read at every goal, so a
+    // `rosparam load` between builds takes effect. Defaults: the paper's method.
+    struct {
+      std::vector<double> hatch_angles;
+      double nominal_edge_inset = 0.0;
+      int nominal_track_stride = 1, correction_rounds = 1;
+      bool final_fill_to_top = false, final_peaks_below_top = false;
+    } strategy;
+    {
+      ros::NodeHandle& pnh = getPrivateNodeHandle();
+      pnh.param("hatch_angles", strategy.hatch_angles, nominal_.hatch_angles_rad);     // rad, cycled over layers
+      pnh.param("nominal_edge_inset", strategy.nominal_edge_inset, 0.0);              // m
+      pnh.param("nominal_track_stride", strategy.nominal_track_stride, 1);            // count
+      pnh.param("correction_rounds", strategy.correction_rounds, 1);                  // count per cycle
+      pnh.param("final_fill_to_top", strategy.final_fill_to_top, false);
+      pnh.param("final_peaks_below_top", strategy.final_peaks_below_top, false);
+      if (strategy.hatch_angles.empty() || strategy.nominal_track_stride < 1 || strategy.correction_rounds < 1 ||
+          !(strategy.nominal_edge_inset >= 0.0 && strategy.nominal_edge_inset < 0.005))
+        return abort("bad build strategy parameters: hatch_angles empty, nominal_track_stride or correction_rounds < 1, "
+                     "or nominal_edge_inset outside [0, 0.005) m");
+    }
+
     laam::BuildInfo info;
     info.label = std::string(goal->correction ? "corrected" : "open_loop");
+    info.strategy = {{"hatch_angles_rad", strategy.hatch_angles},
+                     {"nominal_edge_inset_m", strategy.nominal_edge_inset},
+                     {"nominal_track_stride", strategy.nominal_track_stride},
+                     {"correction_rounds", strategy.correction_rounds},
+                     {"final_fill_to_top", strategy.final_fill_to_top},
+                     {"final_peaks_below_top", strategy.final_peaks_below_top}};
+    {
+      // The planner's strategy parameters as they are now (live-tunable there).
+      ros::NodeHandle planner(planner_ns_);
+      double region_inset = 0.0, end_trim = 0.0;
+      int track_stride = 1;
+      bool alternate_hatch = false;
+      planner.param("region_inset", region_inset, 0.0);
+      planner.param("end_trim", end_trim, 0.0);
+      planner.param("track_stride", track_stride, 1);
+      planner.param("alternate_hatch", alternate_hatch, false);
+      info.strategy["planner"] = {{"region_inset_m", region_inset},
+                                  {"end_trim_m", end_trim},
+                                  {"track_stride", track_stride},
+                                  {"alternate_hatch", alternate_hatch}};
+    }
     info.part_file = goal->part_file;
     info.layer_height = h;
     info.cycle_height = hn;
@@ -522,6 +570,12 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     spec.nominal = nominal_;
     spec.nominal.layer_height = h;
     spec.max_cycles = max_cycles_;
+    spec.nominal.hatch_angles_rad = strategy.hatch_angles;
+    spec.nominal.edge_inset = strategy.nominal_edge_inset;
+    spec.nominal.track_stride = strategy.nominal_track_stride;
+    spec.correction_rounds = strategy.correction_rounds;
+    spec.final_fill_to_top = strategy.final_fill_to_top;
+    spec.final_peaks_below_top = strategy.final_peaks_below_top;
 
     RosCell cell(*this, record.get());
     cell.layer_height = h;
@@ -680,7 +734,7 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
         std::lock_guard<std::mutex> lock(mutex_);
         top = last_top_;
       }
-      auto plan = planScan(ros::Time(), top, 0, 0.0, nullptr);
+      auto plan = planScan(ros::Time(), top, 0, laam::PlannerParams{}, nullptr);  // no top limit
       std::ostringstream m;
       m << "planned: dh " << plan.delta_h * 1e3 << " mm, " << plan.layers.size() << " correction layers";
       return m.str();

@@ -62,6 +62,10 @@ laam::PlannerParams toParams(const CorrectionPlannerConfig& c) {
   p.travel_speed = c.travel_speed;
   p.min_on_length = c.min_on_length;
   p.max_layers = c.max_layers;
+  p.region_inset = c.region_inset;
+  p.end_trim = c.end_trim;
+  p.track_stride = c.track_stride;
+  p.alternate_hatch = c.alternate_hatch;
   return p;
 }
 
@@ -193,7 +197,8 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
     }
     laam_correction::DefectReport::Ptr report;
     laam_correction::ToolPath::Ptr path;
-    const bool ok = plan(scan, req.max_top > 0 ? req.max_top : std::numeric_limits<double>::infinity(), &report, &path);
+    const bool ok = plan(scan, req.max_top > 0 ? req.max_top : std::numeric_limits<double>::infinity(), &report, &path,
+                         req.anchor_top, req.fill_to_nearest);
     res.success = ok;
     if (report) res.report = *report;
     if (path) res.toolpath = *path;
@@ -261,8 +266,10 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
 
   // Returns true when a plan (possibly with no correction layer) was published.
   // out_report / out_path (optional) receive the published messages (read-only afterwards).
+  // anchor_top / fill_to_nearest: per request (the build's last cycle), see laam::PlannerParams.
   bool plan(const sensor_msgs::PointCloud2ConstPtr& msg, double max_top = std::numeric_limits<double>::infinity(),
-            laam_correction::DefectReport::Ptr* out_report = nullptr, laam_correction::ToolPath::Ptr* out_path = nullptr) {
+            laam_correction::DefectReport::Ptr* out_report = nullptr, laam_correction::ToolPath::Ptr* out_path = nullptr,
+            bool anchor_top = false, bool fill_to_nearest = false) {
     std::lock_guard<std::mutex> plan_lock(plan_mutex_);  // one plan at a time
     laam::PlannerParams params;
     double height;
@@ -274,6 +281,8 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
       cycle = cycle_;
     }
     params.max_top = max_top;
+    params.anchor_top = anchor_top;
+    params.fill_to_nearest = fill_to_nearest;
     auto report = boost::make_shared<laam_correction::DefectReport>();
     if (out_report) *out_report = report;
     report->header.frame_id = frame_;
