@@ -5,17 +5,13 @@
 #include <cmath>
 
 #include "laam_correction/deposition_twin.hpp"
+#include "twin_test_params.hpp"
 
 using namespace laam;
 
 namespace {
 
-DepositionParams quiet() {
-  DepositionParams p;
-  p.heat_gain = 0.0;
-  p.flow_noise = 0.0;
-  return p;
-}
+DepositionParams quiet() { return laam_test::quietDeposition(); }
 
 double mapVolume(const HeightGrid& g, double z0 = 0.0) {
   double s = 0;

@@ -2,17 +2,13 @@
 #include <gtest/gtest.h>
 
 #include "laam_correction/rapid_twin.hpp"
+#include "twin_test_params.hpp"
 
 using namespace laam;
 
 namespace {
 
-DepositionParams quiet() {
-  DepositionParams p;
-  p.heat_gain = 0.0;
-  p.flow_noise = 0.0;
-  return p;
-}
+DepositionParams quiet() { return laam_test::quietDeposition(); }
 
 ToolSegment seg(Point3 a, Point3 b, bool on) {
   ToolSegment s;

@@ -5,17 +5,13 @@
 #include <memory>
 
 #include "laam_correction/twin_follower.hpp"
+#include "twin_test_params.hpp"
 
 using namespace laam;
 
 namespace {
 
-DepositionParams quiet() {
-  DepositionParams p;
-  p.heat_gain = 0.0;  // deposit depends on time and place only
-  p.flow_noise = 0.0;
-  return p;
-}
+DepositionParams quiet() { return laam_test::quietDeposition(); }
 
 std::unique_ptr<DepositionTwin> makeTwin() {
   return std::make_unique<DepositionTwin>(makeHeightGrid(-0.01, 0.03, -0.01, 0.01, 1e-4), quiet());

@@ -240,19 +240,7 @@ ValidationResult validateRapidLaserSwitching(const std::vector<RapidModule>& mod
                               flags);
   std::size_t n_on = 0, n_off = 0;
   for (const RapidModule& m : modules) {
-    std::istringstream lines(m.text);
-    std::string line;
-    std::size_t number = 0;
-    while (std::getline(lines, line)) {
-      ++number;
-      bool in_string = false;
-      for (std::size_t i = 0; i < line.size(); ++i) {
-        if (line[i] == '"') in_string = !in_string;
-        if (line[i] == '!' && !in_string) {
-          line.resize(i);
-          break;
-        }
-      }
+    for (const auto& [number, line] : statements(m)) {
       const std::string where = "module " + m.name + " line " + std::to_string(number);
       if (std::regex_search(line, set_on))
         return reject(where + " sets " + laser_output + " on outside a path trigger");
