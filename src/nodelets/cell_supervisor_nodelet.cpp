@@ -36,6 +36,7 @@
 #include "laam_correction/build_record.hpp"
 #include "laam_correction/build_runner.hpp"
 #include "laam_correction/part_nominal.hpp"
+#include "toolpath_conversions.hpp"
 #include "laam_correction/stl_shapes.hpp"
 #include "laam_correction/stl_slicer.hpp"
 
@@ -48,16 +49,6 @@ struct Cancelled : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-geometry_msgs::Point toMsg(const laam::Point3& p) {
-  geometry_msgs::Point m;
-  m.x = p.x();
-  m.y = p.y();
-  m.z = p.z();
-  return m;
-}
-
-laam::Point3 fromMsg(const geometry_msgs::Point& m) { return laam::Point3(m.x, m.y, m.z); }
-
 laam_correction::ToolPath toMsg(const laam::ToolPath& path, const std::string& kind, int cycle, double h) {
   laam_correction::ToolPath m;
   m.header.frame_id = "workpiece";
@@ -65,31 +56,8 @@ laam_correction::ToolPath toMsg(const laam::ToolPath& path, const std::string& k
   m.kind = kind;
   m.cycle = cycle;
   m.layer_height = h;
-  m.segments.reserve(path.segments.size());
-  for (const auto& s : path.segments) {
-    laam_correction::ToolSegment seg;
-    seg.start = toMsg(s.start);
-    seg.end = toMsg(s.end);
-    seg.laser_on = s.laser_on;
-    seg.layer = s.layer;
-    seg.speed = s.speed;
-    m.segments.push_back(seg);
-  }
+  laam_correction::toSegmentsMsg(path, m);
   return m;
-}
-
-laam::ToolPath fromMsg(const laam_correction::ToolPath& m) {
-  laam::ToolPath p;
-  for (const auto& s : m.segments) {
-    laam::ToolSegment seg;
-    seg.start = fromMsg(s.start);
-    seg.end = fromMsg(s.end);
-    seg.laser_on = s.laser_on;
-    seg.layer = s.layer;
-    seg.speed = s.speed;
-    p.segments.push_back(seg);
-  }
-  return p;
 }
 
 // The plan the planner nodelet made, in the core's terms (what runBuild and the record use).
@@ -112,7 +80,7 @@ laam::CorrectionPlan fromReport(const laam_correction::DefectReport& r, const la
     if (k < r.layer_region_area.size()) l.region_area = r.layer_region_area[k];
     p.layers.push_back(l);
   }
-  p.toolpath = fromMsg(path);
+  p.toolpath = laam_correction::fromToolPathMsg(path);
   p.volume_below_top = r.volume_to_fill;
   p.volume_above_mean = r.volume_above_mean;
   p.times.filter = r.time_filter;

@@ -38,6 +38,7 @@
 #include "laam_correction/correction_planner.hpp"
 #include "laam_correction/deposition_region.hpp"
 #include "laam_correction/stl_slicer.hpp"
+#include "toolpath_conversions.hpp"
 
 namespace laam_correction {
 
@@ -353,15 +354,7 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
     path->kind = "correction";
     path->cycle = cycle;
     path->layer_height = result.layer_height;
-    for (const auto& s : result.toolpath.segments) {
-      laam_correction::ToolSegment seg;
-      seg.start = pt(s.start.x(), s.start.y(), s.start.z());
-      seg.end = pt(s.end.x(), s.end.y(), s.end.z());
-      seg.laser_on = s.laser_on;
-      seg.layer = s.layer;
-      seg.speed = s.speed;
-      path->segments.push_back(seg);
-    }
+    toSegmentsMsg(result.toolpath, *path);
     if (markers_pub_.getNumSubscribers() > 0) publishMarkers(result, section, path->header.stamp);
     toolpath_pub_.publish(boost::shared_ptr<const laam_correction::ToolPath>(path));
     report_pub_.publish(boost::shared_ptr<const laam_correction::DefectReport>(report));

@@ -34,6 +34,7 @@
 #include "laam_correction/program_validator.hpp"
 #include "laam_correction/rapid_writer.hpp"
 #include "laam_correction/rws_client.hpp"
+#include "toolpath_conversions.hpp"
 
 namespace laam_correction {
 namespace {
@@ -426,17 +427,7 @@ std::string RapidBridgeNodelet::requestLabel(const laam_correction::ToolPath& ms
 }
 
 std::string RapidBridgeNodelet::prepareJob(const laam_correction::ToolPath& msg, Job* job) {
-  laam::ToolPath path;
-  path.segments.reserve(msg.segments.size());
-  for (const auto& s : msg.segments) {
-    laam::ToolSegment t;
-    t.start = laam::Point3(s.start.x, s.start.y, s.start.z);
-    t.end = laam::Point3(s.end.x, s.end.y, s.end.z);
-    t.laser_on = s.laser_on;
-    t.layer = s.layer;
-    t.speed = s.speed;
-    path.segments.push_back(t);
-  }
+  laam::ToolPath path = fromToolPathMsg(msg);
   if (!msg.header.frame_id.empty() && msg.header.frame_id != "workpiece")
     return "frame '" + msg.header.frame_id + "' is not 'workpiece'";
   job->kind = msg.kind;
