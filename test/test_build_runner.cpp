@@ -34,7 +34,7 @@ class SaddleCell : public CellBackend {
           if (last == s.layer) continue;
           last = s.layer;
           const double u = p.x() / 0.015, v = p.y() / 0.015;
-          z_[iy * kN + ix] += 0.0005 * (nominal ? 1.0 + saddle_ * (u * u + v * v) : correction_gain);
+          z_[iy * kN + ix] += 0.0005 * (nominal ? nominal_gain * (1.0 + saddle_ * (u * u + v * v)) : correction_gain);
         }
     }
   }
@@ -62,6 +62,7 @@ class SaddleCell : public CellBackend {
   }
   int executions = 0, scans = 0, fail_on = -1;
   double correction_gain = 1.0;  // layers of material a correction layer really adds
+  double nominal_gain = 1.0;     // layers of material a nominal layer really adds
 
  private:
   static constexpr int kN = 100;  // 0.3 mm cells over the 30 mm section
@@ -190,4 +191,24 @@ TEST(BuildRunner, LastCycleFillsToTheTopAndKeepsThePeaksBelowIt) {
   EXPECT_GT(a.cycles.back().peak_before, spec.total_height);
   EXPECT_LT(std::abs(b.final_height - spec.total_height), std::abs(a.final_height - spec.total_height));
   EXPECT_NEAR(b.final_height, spec.total_height, 0.00025);
+}
+
+TEST(BuildRunner, LastCycleAimingAboveThePartTopStillFindsItsSection) {
+  // Nominal layers come out 0.4 mm: after cycle 2 the part measures 3.6 mm, so the last cycle
+  // runs round((6.0 - 3.6) / 0.5) = 5 layers and its nominal top is 6.1 mm, above the part. A
+  // sliced part has no section there; the runner must plan with the top face (found on the
+  // simulated cell, where the build failed in its last cycle).
+  SaddleCell cell(0.0);
+  cell.nominal_gain = 0.8;
+  BuildSpec spec = blockSpec(true);
+  spec.section_at = [](double z) {
+    return z <= 0.006 + 1e-12 ? std::vector<PolygonWithHoles>{makeRectangle(0, 0, 0.030, 0.030)}
+                              : std::vector<PolygonWithHoles>{};
+  };
+  BuildOutcome out;
+  ASSERT_NO_THROW(out = runBuild(spec, cell));
+  ASSERT_GE(out.cycles.size(), 3u);
+  EXPECT_EQ(out.cycles[2].nominal_layers, 5);
+  EXPECT_NEAR(out.cycles[2].height_after, 0.0056, 1e-4);
+  EXPECT_NEAR(out.final_height, 0.006, 0.0005);  // a further cycle brings it up
 }

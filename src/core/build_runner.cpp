@@ -77,7 +77,8 @@ BuildOutcome runBuild(const BuildSpec& spec, CellBackend& cell, const BuildObser
       }
       step(BuildStep::Deposit, cycle, j + 1, n);
       const double z = height + j * h;
-      const auto section = spec.section_at(z + 0.5 * h);
+      // Never above the part's top (a low part's last cycle aims its layers up to it).
+      const auto section = spec.section_at(std::min(z + 0.5 * h, spec.total_height));
       const auto& angles = spec.nominal.hatch_angles_rad;
       const double angle = angles.empty() ? 0.0 : angles[layer_index % angles.size()];
       ToolPath path = nominalLayerPath(section, z, layer_index, angle, spec.nominal);
@@ -94,7 +95,8 @@ BuildOutcome runBuild(const BuildSpec& spec, CellBackend& cell, const BuildObser
     }
     step(BuildStep::Scan, cycle, 0, n);
     Cloud::Ptr scan = cell.scan(cycle, "after deposition");
-    const auto section = spec.section_at(nominal_top);
+    // The nominal top may lie up to h/2 above the part's top (n_i rounds); the top face then.
+    const auto section = spec.section_at(std::min(nominal_top, spec.total_height));
 
     // 3. Plan straight from the point cloud.
     step(BuildStep::Plan, cycle, 0, n);
