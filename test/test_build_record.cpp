@@ -57,6 +57,8 @@ TEST(BuildRecord, WritesEveryCycleAsItHappensAndASummary) {
   EXPECT_DOUBLE_EQ(readJson(rec.dir() + "/build.json")["layer_height_m"].get<double>(), 0.0005);
   EXPECT_EQ(readJson(rec.dir() + "/build.json")["strategy"]["nominal_track_stride"], 3);
 
+  rec.writeScanSidecar(1, "after deposition", "{\"profiles\": 3}\n");
+  EXPECT_EQ(readJson(rec.dir() + "/cycle_01/scan_after_deposition.json")["profiles"], 3);
   laam::Cloud c;
   c.push_back(pcl::PointXYZ(0.001f, 0.002f, 0.004f));
   c.push_back(pcl::PointXYZ(-0.001f, 0.0f, 0.0042f));

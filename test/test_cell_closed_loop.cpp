@@ -84,6 +84,7 @@ TEST_F(CellClosedLoop, CorrectionIsPlannedAndExecutedThroughTheBridge) {
   const double dh_open = open["cycles"][0]["delta_h_m"].get<double>();
   EXPECT_FALSE(open["cycles"][0]["corrected"].get<bool>());
   EXPECT_TRUE(fileWith(open_result->output_dir + "/cycle_01", "scan_after_deposition.pcd"));
+  EXPECT_TRUE(fileWith(open_result->output_dir + "/cycle_01", "scan_after_deposition.json"));  // the assembler's sidecar
   EXPECT_TRUE(fileWith(open_result->output_dir + "/cycle_01/rapid", "cycle_1_layer_8"));
   EXPECT_GT(open_result->volume_error, 0.0);
   // The open-loop block is not flat: otherwise this test would prove nothing.
@@ -102,10 +103,17 @@ TEST_F(CellClosedLoop, CorrectionIsPlannedAndExecutedThroughTheBridge) {
   EXPECT_TRUE(fileWith(corr_result->output_dir + "/cycle_01/rapid", "correction"));
   EXPECT_TRUE(fileWith(corr_result->output_dir + "/cycle_01", "scan_after_correction.pcd"));
   // The correction layers were deposited: the part measured after them is higher than before.
-  // (Not asserted: "flatter than the open loop". On this cell the track-end ridges dominate the
-  // peak-to-valley of a 10 mm block and a correction cycle does not reliably lower it - see
-  // the README's known limitations; the 30 mm block of the main job does get flatter.)
   EXPECT_GT(c1["height_after_m"].get<double>(), c1["height_before_m"].get<double>() + 0.00025);  // m, half a layer
+  // And the part ends flatter and closer to its nominal shape than the open loop with the same
+  // seed: the final surface's peak-to-valley (after the last correction, if any) and the
+  // integrated absolute volume error against the part.
+  auto final_dh = [](const nlohmann::json& summary) {
+    const auto& c = summary["cycles"].back();
+    return c["corrected"].get<bool>() ? c["delta_h_after_m"].get<double>() : c["delta_h_m"].get<double>();
+  };
+  EXPECT_LT(final_dh(corr), final_dh(open)) << "corrected final delta h " << final_dh(corr) << " m, open loop "
+                                            << final_dh(open) << " m";
+  EXPECT_LT(corr_result->volume_error, open_result->volume_error);
   EXPECT_GT(c1["delta_h_after_m"].get<double>(), 0.0);
   {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -43,6 +43,8 @@ class BuildRecord {
   void writeCycleFile(int cycle, const std::string& name, const std::string& contents);
   // Binary PCD with fields x y z (float32, m).
   void writeScan(int cycle, const std::string& what, const Cloud& cloud);
+  // cycle_NN/scan_<what>.json: the assembler's sidecar of that scan (poses, counters, times).
+  void writeScanSidecar(int cycle, const std::string& what, const std::string& json_text);
   void writeCycle(const CycleRecord& rec, double nominal_top, std::optional<double> volume_error);
   // summary.json: the cycles written so far, totals and the outcome.
   void writeSummary(bool success, const std::string& message, const BuildOutcome& outcome, double target_height,

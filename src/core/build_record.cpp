@@ -115,6 +115,10 @@ void BuildRecord::writeScan(int cycle, const std::string& what, const Cloud& clo
   }
 }
 
+void BuildRecord::writeScanSidecar(int cycle, const std::string& what, const std::string& json_text) {
+  writeCycleFile(cycle, "scan_" + fileSafe(what) + ".json", json_text);
+}
+
 void BuildRecord::writeCycle(const CycleRecord& rec, double nominal_top, std::optional<double> volume_error) {
   nlohmann::json j = cycleToJson(rec, nominal_top, volume_error);
   writeCycleFile(rec.cycle, "report.json", j.dump(1) + "\n");

@@ -22,6 +22,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <fstream>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -305,7 +306,7 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
       stop_scan_.call(t);  // leave the assembler idle whatever happened
       throw;
     }
-    callTrigger(stop_scan_, "finish the scan");
+    const std::string stop_reply = callTrigger(stop_scan_, "finish the scan");
     sensor_msgs::PointCloud2ConstPtr msg;
     const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(scan_wait_);
     while (ros::ok()) {
@@ -321,6 +322,7 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     pcl::fromROSMsg(*msg, *cloud);
     if (cloud->empty()) throw std::runtime_error("the scan pass produced no point (is the scanner publishing?)");
     if (record) record->writeScan(cycle, what, *cloud);
+    recordSidecar(stop_reply, record, cycle, what);
     *stamp = msg->header.stamp;
     return cloud;
   }
@@ -373,12 +375,31 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     return plan;
   }
 
-  void callTrigger(ros::ServiceClient& client, const std::string& what) {
+  // Returns the service's message.
+  std::string callTrigger(ros::ServiceClient& client, const std::string& what) {
     if (!client.exists() && !client.waitForExistence(ros::Duration(connect_timeout_)))
       throw std::runtime_error("cannot " + what + ": " + client.getService() + " is not available");
     std_srvs::Trigger t;
     if (!client.call(t)) throw std::runtime_error("cannot " + what + ": the call to " + client.getService() + " failed");
     if (!t.response.success) throw std::runtime_error("cannot " + what + ": " + t.response.message);
+    return t.response.message;
+  }
+
+  // The assembler's sidecar (named in its stop reply) copied into the build folder; a missing
+  // sidecar is reported, not fatal: the cloud itself is recorded either way.
+  void recordSidecar(const std::string& stop_reply, laam::BuildRecord* record, int cycle, const std::string& what) {
+    if (!record) return;
+    try {
+      const auto j = nlohmann::json::parse(stop_reply.substr(stop_reply.find('{')));
+      const std::string path = j.value("json", std::string());
+      std::ifstream in(path);
+      if (path.empty() || !in) throw std::runtime_error("no sidecar file '" + path + "'");
+      std::stringstream text;
+      text << in.rdbuf();
+      record->writeScanSidecar(cycle, what, text.str());
+    } catch (const std::exception& e) {
+      NODELET_WARN("CellSupervisor: the scan's sidecar is not in the build folder: %s", e.what());
+    }
   }
 
   // Integrated absolute volume error of the twin's surface against the nominal part so far
