@@ -26,6 +26,9 @@ shiny_spot_size: 0.0005        # m, size of a shiny spot (assumed)
 shiny_dropout_probability: 0.9 # per point on a shiny spot (assumed)
 max_profile_rate: 2000.0       # Hz, sensor limit (datasheet: up to 2 kHz)
 profile_rate: 500.0            # Hz, profile frequency used (must be <= max_profile_rate)
-tf_timeout: 0.5                # s (ROS time), give up on a profile stamp whose pose never arrives
+tf_timeout: 0.5                # s (wall), give up on a profile stamp whose pose never arrives
+max_backlog: 2.0               # s (ROS time): when ray casting falls further behind the latest pose (a stall), the oldest stamps are skipped (warned)
+external_trigger: false        # true: profiles only while RobotState.scan_trigger is on (trigger input wired to the controller's doScanTrigger)
+robot_state_topic: /laam/robot/state   # laam_correction/RobotState, with external_trigger
 batch_period: 0.01             # s, profiles are generated in batches on this timer, each at its own stamp
 seed: 1                        # fault / noise seed

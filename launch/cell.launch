@@ -17,7 +17,7 @@
   <arg name="egm_rate" default="50.0" doc="sim: EGM messages per controller second (IRC5: 250)"/>
   <arg name="output_root" default="$(env HOME)/laam_builds" doc="folder of the build folders"/>
   <arg name="seed" default="1" doc="sim: scanner noise seed (the twin's seed comes with each build goal)"/>
-  <arg name="profile_rate" default="200.0" doc="sim: scanner profiles per second (controller time)"/>
+  <arg name="profile_rate" default="100.0" doc="sim: scanner profiles per second (controller time): 0.2 mm apart on a 20 mm/s pass, finer than the planner's 0.3 mm voxel; at time scale 10 the emulator ray-casts 1000 profiles per wall second"/>
   <arg name="manager_threads" default="6"/>
   <arg name="bridge_config" default="$(find laam_correction)/config/bridge.yaml" doc="RapidBridge parameters (tool, work object, envelope)"/>
 
@@ -86,6 +86,9 @@
         <rosparam command="load" file="$(find laam_correction)/config/sensor.yaml"/>
         <param name="profile_rate" value="$(arg profile_rate)"/>
         <param name="seed" value="$(arg seed)"/>
+        <!-- Profiles only while the controller's scan trigger is on (the scan passes): no ray
+             casting while the cell deposits. -->
+        <param name="external_trigger" value="true"/>
       </node>
     </group>
   </group>

@@ -212,3 +212,29 @@ TEST(BuildRunner, LastCycleAimingAboveThePartTopStillFindsItsSection) {
   EXPECT_NEAR(out.cycles[2].height_after, 0.0056, 1e-4);
   EXPECT_NEAR(out.final_height, 0.006, 0.0005);  // a further cycle brings it up
 }
+
+TEST(BuildRunner, EveryStepThatTakesTimeIsPrecededByAPoll) {
+  // A pause (the supervisor blocks in `cancelled`) must hold before the next deposit, scan,
+  // plan, correction or measuring scan, not only between layers.
+  SaddleCell cell(0.25);
+  BuildSpec spec = blockSpec(true);
+  spec.correction_rounds = 2;
+  std::vector<std::string> events;
+  BuildObserver obs;
+  obs.cancelled = [&] {
+    events.push_back("poll");
+    return false;
+  };
+  obs.on_step = [&](BuildStep s, int, int, int) { events.push_back(buildStepName(s)); };
+  runBuild(spec, cell, obs);
+  int checked = 0;
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    const std::string& e = events[i];
+    if (e == "poll" || e == "update" || e == "done") continue;
+    ASSERT_GT(i, 0u);
+    EXPECT_EQ(events[i - 1], "poll") << "step " << e << " (event " << i << ") without a poll before it";
+    ++checked;
+  }
+  EXPECT_GT(checked, 12);
+  EXPECT_NE(std::find(events.begin(), events.end(), "measure"), events.end());
+}

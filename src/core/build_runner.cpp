@@ -99,6 +99,10 @@ BuildOutcome runBuild(const BuildSpec& spec, CellBackend& cell, const BuildObser
     const auto section = spec.section_at(std::min(nominal_top, spec.total_height));
 
     // 3. Plan straight from the point cloud.
+    if (cancelled()) {  // polled before every step, so a pause holds where it says
+      out.cancelled = true;
+      return out;
+    }
     step(BuildStep::Plan, cycle, 0, n);
     if (section.size() != 1)
       throw std::invalid_argument("the planner takes one cross-section polygon (with holes) per height");
@@ -147,6 +151,10 @@ BuildOutcome runBuild(const BuildSpec& spec, CellBackend& cell, const BuildObser
           rec.peak_after = std::max(plan.z_max, top + (pp.fill_to_nearest ? 0.5 : 1.0) * h);
           break;
         }
+        if (cancelled()) {
+          out.cancelled = true;
+          return out;
+        }
         step(BuildStep::Measure, cycle, 0, n);
         Cloud::Ptr again = cell.scan(cycle, "after correction");
         const SurfaceStats s = measureSurface(*again, section, pp.filter, pp.edge_margin);
@@ -154,6 +162,10 @@ BuildOutcome runBuild(const BuildSpec& spec, CellBackend& cell, const BuildObser
         rec.delta_h_after = s.max - s.min;
         rec.peak_after = s.max;
         if (round < spec.correction_rounds) {
+          if (cancelled()) {
+            out.cancelled = true;
+            return out;
+          }
           step(BuildStep::Plan, cycle, 0, n);
           plan = cell.plan(*again, section.front(), pp, cycle);
         }

@@ -132,7 +132,9 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     }
     laam::CorrectionPlan plan(const laam::Cloud&, const laam::PolygonWithHoles&, const laam::PlannerParams& params,
                               int c) override {
-      return s_.planScan(scan_stamp_, nominal_top, c, params, record_);
+      // The part is sliced at most at its top (max_top: the build's height); n_i rounding may
+      // aim a cycle up to h/2 above it.
+      return s_.planScan(scan_stamp_, std::min(nominal_top, params.max_top), c, params, record_);
     }
     int cycle = 1;
     double layer_height = 0.0005;
@@ -350,6 +352,10 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     if (!plan_at_.call(srv)) throw std::runtime_error("the call to " + planner_ns_ + "/plan_at failed");
     if (!srv.response.success) throw std::runtime_error("planning failed: " + srv.response.message);
     laam::CorrectionPlan plan = fromReport(srv.response.report, srv.response.toolpath);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      last_plan_delta_h_ = plan.delta_h;
+    }
     if (record) {
       nlohmann::json j = {{"units", {{"length", "m"}, {"time", "s"}}},
                           {"cycle", cycle},
@@ -443,6 +449,10 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
       ~Idle() { b = false; }
     } idle{busy_};
     paused_ = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      last_plan_delta_h_ = 0.0;  // nothing measured in this build yet
+    }
 
     // Goal -> spec. Zeros take the cell's defaults (Table 1, the paper's block).
     const double h = goal->layer_height > 0 ? goal->layer_height : 0.0005;
@@ -585,6 +595,10 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
       cell.cycle = c;
       if (step == laam::BuildStep::Deposit) cycle_layers = n;
       if (step == laam::BuildStep::Scan) cell.nominal_top = height + cycle_layers * h;
+      if (step == laam::BuildStep::Correct || step == laam::BuildStep::Update) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (last_plan_delta_h_ > 0) fb.delta_h = last_plan_delta_h_;  // this cycle's plan, before its record
+      }
       int done = layers_before + (step == laam::BuildStep::Deposit ? j - 1 : cycle_layers);
       if (step == laam::BuildStep::Done) done = total_layers;
       fb.progress = std::min(1.0, done / double(std::max(1, total_layers)));
@@ -611,7 +625,7 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
                    rec.nominal_layers, rec.delta_h * 1e3, rec.correction_layers, rec.height_after * 1e3, rec.next_layers);
     };
     obs.cancelled = [&] {
-      while (paused_ && !cancelRequested() && ros::ok()) ros::WallDuration(0.05).sleep();
+      while ((paused_ || manual_running_) && !cancelRequested() && ros::ok()) ros::WallDuration(0.05).sleep();
       return cancelRequested() || !ros::ok();
     };
 
@@ -688,9 +702,23 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
   // Manual operations share the robot with builds: one at a time, never during a build.
   template <typename F>
   bool manual(std_srvs::Trigger::Response& res, const std::string& what, F f) {
-    if (busy_.exchange(true)) {
+    // Idle, or a paused build (its thread waits in obs.cancelled, which also waits for this).
+    const bool during_pause = paused_ && server_->isActive();
+    if (during_pause) {
+      if (manual_running_.exchange(true)) {
+        res.success = false;
+        res.message = "cannot " + what + ": another manual step is running";
+        return true;
+      }
+      if (!paused_) {  // resumed meanwhile
+        manual_running_ = false;
+        res.success = false;
+        res.message = "cannot " + what + ": the build was resumed";
+        return true;
+      }
+    } else if (busy_.exchange(true)) {
       res.success = false;
-      res.message = "cannot " + what + ": another operation or a build is running";
+      res.message = "cannot " + what + ": a build is running (pause it first) or another operation is";
       return true;
     }
     try {
@@ -700,7 +728,10 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
       res.success = false;
       res.message = "cannot " + what + ": " + e.what();
     }
-    busy_ = false;
+    if (during_pause)
+      manual_running_ = false;
+    else
+      busy_ = false;
     return true;
   }
 
@@ -759,6 +790,8 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
   ros::Subscriber scan_sub_, map_sub_, plan_sub_;
   std::vector<ros::ServiceServer> services_;
   std::atomic<bool> busy_{false}, paused_{false}, shutdown_{false};
+  std::atomic<bool> manual_running_{false};  // a manual step runs while the build is paused
+  double last_plan_delta_h_ = 0.0;           // m, the last plan's delta h (feedback), under mutex_
 
   std::mutex mutex_;  // guards what follows
   sensor_msgs::PointCloud2ConstPtr last_scan_;

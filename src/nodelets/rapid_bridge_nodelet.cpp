@@ -123,6 +123,7 @@ class RapidBridgeNodelet : public nodelet::Nodelet {
   double feedback_period_ = 0.1;   // s (wall), action feedback while a program runs
   bool laser_state_from_egm_ = false;
   int egm_laser_signal_ = 0;
+  int egm_scan_signal_ = 1;
   bool publish_clock_ = false;
   bool stamp_with_controller_time_ = false;
   std::vector<std::string> joint_names_;
@@ -226,6 +227,7 @@ void RapidBridgeNodelet::loadParameters(ros::NodeHandle& pnh) {
   // is 0.2 s of controller time late at time scale 10. Never on a real IRC5.
   pnh.param("laser_state_from_egm", laser_state_from_egm_, false);
   pnh.param("egm_laser_signal", egm_laser_signal_, 0);  // index into EgmRobot.testSignals
+  pnh.param("egm_scan_trigger_signal", egm_scan_signal_, 1);  // index into EgmRobot.testSignals (with laser_state_from_egm)
   // Time.
   pnh.param("publish_clock", publish_clock_, false);
   pnh.param("stamp_with_controller_time", stamp_with_controller_time_, publish_clock_);
@@ -398,14 +400,23 @@ void RapidBridgeNodelet::egmLoop() {
         NODELET_WARN_THROTTLE(5.0, "RapidBridge: controller clock went backwards; /clock held");
       }
     }
-    if (laser_state_from_egm_ && egm_laser_signal_ >= 0 &&
-        static_cast<std::size_t>(egm_laser_signal_) < s->test_signals.size()) {
-      const bool laser = s->test_signals[egm_laser_signal_] > 0.5;
+    if (laser_state_from_egm_) {
+      auto signal = [&](int index) -> std::optional<bool> {
+        if (index < 0 || static_cast<std::size_t>(index) >= s->test_signals.size()) return std::nullopt;
+        return s->test_signals[index] > 0.5;
+      };
+      const auto laser = signal(egm_laser_signal_), scan = signal(egm_scan_signal_);
       bool changed = false;
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        changed = state_.laser_on != laser;
-        state_.laser_on = laser;
+        if (laser && state_.laser_on != *laser) {
+          state_.laser_on = *laser;
+          changed = true;
+        }
+        if (scan && state_.scan_trigger != *scan) {
+          state_.scan_trigger = *scan;
+          changed = true;
+        }
       }
       if (changed) publishState();  // stamped with this message's controller time
     }
@@ -869,11 +880,13 @@ RapidBridgeNodelet::Outcome RapidBridgeNodelet::runJob(const Job& job) {
       // The scan trigger only in scan programs (one request less per poll in prints).
       const bool scan = watch_scan && rws_->digitalSignal(scan_options_.scan_trigger_output);
       std::lock_guard<std::mutex> lock(mutex_);
-      const bool laser_polled = !laser_state_from_egm_;  // else the EGM loop owns laser_on
-      changed = state_.execution_state != exec || (laser_polled && state_.laser_on != laser) || state_.scan_trigger != scan;
+      const bool egm_owned = laser_state_from_egm_;  // the EGM loop owns laser_on and scan_trigger
+      changed = state_.execution_state != exec || (!egm_owned && (state_.laser_on != laser || state_.scan_trigger != scan));
       state_.execution_state = exec;
-      if (laser_polled) state_.laser_on = laser;
-      state_.scan_trigger = scan;
+      if (!egm_owned) {
+        state_.laser_on = laser;
+        state_.scan_trigger = scan;
+      }
       state_.rws_ok = true;
     } catch (const laam::RwsError& e) {
       std::lock_guard<std::mutex> lock(mutex_);

@@ -8,6 +8,7 @@
 #include <laam_correction/GetAvailableResolutions.h>
 #include <laam_correction/GetResolution.h>
 #include <laam_correction/HeightMap.h>
+#include <laam_correction/RobotState.h>
 #include <laam_correction/SetResolution.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
@@ -56,7 +57,13 @@ class ScannerEmulatorNodelet : public nodelet::Nodelet {
     p.max_profile_rate = pnh.param("max_profile_rate", p.max_profile_rate);  // Hz
     p.seed = std::uint32_t(pnh.param("seed", int(p.seed)));
     rate_ = pnh.param("profile_rate", 500.0);            // Hz
-    tf_timeout_ = pnh.param("tf_timeout", 0.5);          // s: give up on a stamp after this
+    // Wall time: tf latency is a wall-clock matter (another process, a loaded machine), and in
+    // fast simulated time a ROS-time bound would drop profiles whenever tf is a few ms late.
+    tf_timeout_ = pnh.param("tf_timeout", 0.5);          // s (wall): give up on a stamp after this
+    // tf arrives in bursts (another process), so a backlog of stamps is normal and is worked off
+    // at once; only a real stall (machine far too slow) skips, with a warning, so that profiles
+    // do not arrive long after the pass.
+    max_backlog_ = pnh.param("max_backlog", 2.0);        // s (ROS time) of profiles behind the latest pose
     const double period = pnh.param("batch_period", 0.01);  // s, profiles are generated in batches
     try {
       model_.reset(new laam::ScannerModel(p));
@@ -76,6 +83,13 @@ class ScannerEmulatorNodelet : public nodelet::Nodelet {
     get_srv_ = pnh.advertiseService("get_resolution", &ScannerEmulatorNodelet::onGet, this);
     set_srv_ = pnh.advertiseService("set_resolution", &ScannerEmulatorNodelet::onSet, this);
     avail_srv_ = pnh.advertiseService("get_available_resolutions", &ScannerEmulatorNodelet::onAvail, this);
+    // Hardware trigger (the scanCONTROL's trigger input wired to the controller's scan-trigger
+    // output): profiles only while RobotState.scan_trigger is on, from its switch-on stamp to
+    // its switch-off stamp. Off: free-running, as the driver's default.
+    pnh.param("external_trigger", external_trigger_, false);
+    if (external_trigger_)
+      state_sub_ = nh.subscribe(pnh.param<std::string>("robot_state_topic", "/laam/robot/state"), 100,
+                                &ScannerEmulatorNodelet::onState, this);
     timer_ = nh.createTimer(ros::Duration(period), &ScannerEmulatorNodelet::onTimer, this);
     NODELET_INFO("ScannerEmulator %s: %d points at %.0f Hz on %s (frame %s)", serial_.c_str(), p.resolution, rate_,
                  topic_.c_str(), frame_.c_str());
@@ -96,26 +110,68 @@ class ScannerEmulatorNodelet : public nodelet::Nodelet {
     map_offset_z_ = msg->origin.z;
   }
 
+  void onState(const laam_correction::RobotState::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (bool(msg->scan_trigger) == triggered_) return;
+    triggered_ = msg->scan_trigger;
+    const ros::Time t = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
+    if (triggered_) {
+      next_ = t;  // the first profile at the trigger edge
+      waiting_ = false;
+    } else {
+      trigger_off_ = t;
+    }
+  }
+
   void onTimer(const ros::TimerEvent&) {
     const ros::Time now = ros::Time::now();
     if (now.isZero()) return;  // sim time not started
     std::lock_guard<std::mutex> lock(mutex_);
     if (!field_) return;
     const ros::Duration dt(1.0 / rate_);
-    if (next_.isZero() || next_ > now + ros::Duration(1.0) || now - next_ > ros::Duration(tf_timeout_ + 1.0))
-      next_ = now;  // start, or time jumped: resume at the present
-    while (next_ <= now) {
+    // Externally triggered: nothing while the trigger is off, except the profiles up to its
+    // switch-off stamp that were not taken yet.
+    const bool idle = external_trigger_ && !triggered_;
+    const ros::Time until = idle ? std::min(now, trigger_off_) : now;
+    if (idle && (next_.isZero() || next_ > until)) return;
+    if (next_.isZero() || next_ > now + ros::Duration(1.0)) {
+      next_ = now;  // start, or time jumped back: resume at the present
+      waiting_ = false;
+    }
+    if (!idle) try {
+      // Behind the latest pose that is also in the past (tf and /clock arrive on different
+      // connections; either may be ahead).
+      const ros::Time latest = buffer_->lookupTransform(world_frame_, frame_, ros::Time(0)).header.stamp;
+      const ros::Time head = std::min(latest, until);
+      if (!latest.isZero() && head - next_ > ros::Duration(max_backlog_)) {
+        const double behind = (head - next_).toSec();
+        skipped_ += static_cast<std::uint64_t>(behind * rate_);
+        next_ = head - ros::Duration(max_backlog_);
+        NODELET_WARN_THROTTLE(10.0, "ScannerEmulator: ray casting %.3f s behind the robot; %llu profile stamps skipped "
+                              "so far (machine too slow for profile_rate %.0f Hz at this time scale)",
+                              behind, static_cast<unsigned long long>(skipped_), rate_);
+      }
+    } catch (const tf2::TransformException&) {
+      // No pose at all yet: handled below.
+    }
+    while (next_ <= until) {
       geometry_msgs::TransformStamped tf;
       try {
         tf = buffer_->lookupTransform(world_frame_, frame_, next_);
       } catch (const tf2::ExtrapolationException&) {
-        if (now - next_ < ros::Duration(tf_timeout_)) return;  // tf not there yet: try next tick
+        if (!waiting_) {
+          waiting_ = true;
+          waiting_since_ = ros::WallTime::now();
+        }
+        if (ros::WallTime::now() - waiting_since_ < ros::WallDuration(tf_timeout_)) return;  // tf not there yet
+        waiting_ = false;
         next_ += dt;  // the sensor saw nothing we can place: no profile for this stamp
         continue;
       } catch (const tf2::TransformException& e) {
         NODELET_WARN_THROTTLE(5.0, "ScannerEmulator: no %s -> %s: %s", world_frame_.c_str(), frame_.c_str(), e.what());
         return;
       }
+      waiting_ = false;
       Eigen::Isometry3d T = tf2::transformToEigen(tf);
       T.translation().z() -= map_offset_z_;
       model_->scan(*field_, T, profile_);
@@ -168,7 +224,13 @@ class ScannerEmulatorNodelet : public nodelet::Nodelet {
   }
 
   std::string frame_, topic_, serial_, world_frame_;
-  double rate_ = 500, tf_timeout_ = 0.5, map_offset_z_ = 0;
+  double rate_ = 500, tf_timeout_ = 0.5, max_backlog_ = 2.0, map_offset_z_ = 0;
+  std::uint64_t skipped_ = 0;      // profile stamps skipped because ray casting fell behind
+  bool external_trigger_ = false, triggered_ = false;
+  ros::Time trigger_off_;          // stamp of the last trigger switch-off
+  ros::Subscriber state_sub_;
+  bool waiting_ = false;           // the stamp next_ is waiting for its tf since waiting_since_
+  ros::WallTime waiting_since_;
   std::unique_ptr<laam::ScannerModel> model_;
   std::unique_ptr<tf2_ros::Buffer> buffer_;
   std::unique_ptr<tf2_ros::TransformListener> listener_;

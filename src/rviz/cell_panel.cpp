@@ -610,12 +610,20 @@ void CellPanel::handleFeedback(int generation, const laam_correction::BuildPartF
   layer_label_->setText(QString("%1 / %2").arg(fb.layer).arg(fb.layers));
   progress_->setValue(static_cast<int>(std::lround(std::min(1.0, std::max(0.0, fb.progress)) * 1000.0)));
   const double h = goal_layer_height_;
-  const bool over = fb.delta_h > h;
-  delta_h_label_->setText(QString("%1 vs h %2 → %3")
-                              .arg(mm(fb.delta_h, 3), mm(h, 3), over ? "correct" : "within h"));
-  delta_h_label_->setStyleSheet(over ? "color: #c00000;" : "color: #006000;");
-  height_label_->setText(QString("%1 / %2 (%3 to go)")
-                             .arg(mm(fb.height), mm(fb.target_height), mm(fb.target_height - fb.height)));
+  if (fb.delta_h > 0.0) {
+    const bool over = fb.delta_h > h;
+    delta_h_label_->setText(QString("%1 vs h %2 → %3")
+                                .arg(mm(fb.delta_h, 3), mm(h, 3), over ? "correct" : "within h"));
+    delta_h_label_->setStyleSheet(over ? "color: #c00000;" : "color: #006000;");
+  } else {  // no scan planned in this build yet: nothing to compare
+    delta_h_label_->setText(QString("– (not measured yet; h %1)").arg(mm(h, 3)));
+    delta_h_label_->setStyleSheet("");
+  }
+  if (fb.height > 0.0)
+    height_label_->setText(QString("%1 / %2 (%3 to go)")
+                               .arg(mm(fb.height), mm(fb.target_height), mm(fb.target_height - fb.height)));
+  else
+    height_label_->setText(QString("– / %1 (not measured yet)").arg(mm(fb.target_height)));
   volume_label_->setText(mm3(fb.volume_error));
 }
 
