@@ -5,6 +5,7 @@
 
 #include <actionlib/server/simple_action_server.h>
 #include <dynamic_reconfigure/Reconfigure.h>
+#include <actionlib/client/simple_action_client.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <rviz/config.h>
@@ -217,6 +218,32 @@ TEST(CellPanel, SendsGoalInMetresShowsFeedbackAndCancels) {
   ASSERT_TRUE(waitFor([&] { return logText(p).contains("build cancelled"); })) << logText(p).toStdString();
   EXPECT_TRUE(sup.preempted_);
   EXPECT_TRUE(logText(p).contains("stopped with the laser off"));
+  EXPECT_TRUE(waitFor([&] { return enabled(p, "start") && !enabled(p, "cancel"); }));
+  panel.reset();
+}
+
+TEST(CellPanel, FollowsAndCancelsABuildStartedElsewhere) {
+  // A build sent by another client (laam_build): the panel shows its progress, disables Start
+  // and cancels it through the action's cancel topic.
+  FakeSupervisor sup;
+  sup.startAction();
+  auto panel = std::make_unique<CellPanel>();
+  QWidget* p = panel.get();
+  ASSERT_TRUE(waitFor([&] { return enabled(p, "start"); })) << logText(p).toStdString();
+  ros::NodeHandle nh;
+  actionlib::SimpleActionClient<laam_correction::BuildPartAction> other(nh, "/laam/build", true);
+  ASSERT_TRUE(other.waitForServer(ros::Duration(10.0)));
+  laam_correction::BuildPartGoal g;
+  g.layer_height = 0.0005;
+  other.sendGoal(g);
+  ASSERT_TRUE(waitFor([&] { return logText(p).contains("started elsewhere"); })) << logText(p).toStdString();
+  ASSERT_TRUE(waitFor([&] { return child<QLabel>(p, "cycle")->text() == "1 / 2"; }));
+  EXPECT_TRUE(child<QLabel>(p, "height")->text().startsWith("4.00 mm / 8.00 mm"));
+  EXPECT_FALSE(enabled(p, "start"));
+  EXPECT_TRUE(enabled(p, "cancel"));
+  child<QPushButton>(p, "cancel")->click();
+  ASSERT_TRUE(waitFor([&] { return sup.preempted_.load(); })) << logText(p).toStdString();
+  ASSERT_TRUE(waitFor([&] { return logText(p).contains("has ended"); })) << logText(p).toStdString();
   EXPECT_TRUE(waitFor([&] { return enabled(p, "start") && !enabled(p, "cancel"); }));
   panel.reset();
 }

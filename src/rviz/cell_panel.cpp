@@ -391,6 +391,18 @@ void CellPanel::setupRos() {
       [this, post](const dynamic_reconfigure::Config::ConstPtr& msg) {
         post([this, msg] { handleParameterUpdate(*msg); });
       });
+  status_sub_ = nh_.subscribe<actionlib_msgs::GoalStatusArray>(
+      std::string(kBuildAction) + "/status", 5, [this, post](const actionlib_msgs::GoalStatusArray::ConstPtr& msg) {
+        post([this, msg] { handleBuildStatus(*msg); });
+      });
+  feedback_sub_ = nh_.subscribe<laam_correction::BuildPartActionFeedback>(
+      std::string(kBuildAction) + "/feedback", 20,
+      [this, post](const laam_correction::BuildPartActionFeedback::ConstPtr& msg) {
+        post([this, msg] {
+          if (foreign_active_ && !goal_active_ && msg->status.goal_id.id == foreign_goal_.id) showFeedback(msg->feedback);
+        });
+      });
+  cancel_pub_ = nh_.advertise<actionlib_msgs::GoalID>(std::string(kBuildAction) + "/cancel", 1);
   spinner_ = std::make_unique<ros::AsyncSpinner>(1, &queue_);
   spinner_->start();
   startServicePoller();
@@ -443,16 +455,17 @@ void CellPanel::updateEnabled() {
     return services_.count(std::string(kSupervisorNs) + s) > 0 &&
            pending_calls_.count(std::string(kSupervisorNs) + s) == 0;
   };
-  const bool idle_or_paused = !goal_active_ || paused_;
-  start_button_->setEnabled(ros_ok_ && server_connected_ && !goal_active_);
+  const bool active = goal_active_ || foreign_active_;
+  const bool idle_or_paused = !active || paused_;
+  start_button_->setEnabled(ros_ok_ && server_connected_ && !active);
   start_button_->setToolTip(server_connected_ ? "Send the build goal"
                                               : "The supervisor (action server) is not running");
   for (QWidget* w : std::initializer_list<QWidget*>{part_file_, browse_button_, layer_height_,
                                                     cycle_height_, total_height_, correction_, seed_})
     w->setEnabled(!goal_active_);
-  pause_button_->setEnabled(ros_ok_ && goal_active_ && !paused_ && has("pause"));
-  resume_button_->setEnabled(ros_ok_ && goal_active_ && paused_ && has("resume"));
-  cancel_button_->setEnabled(goal_active_);
+  pause_button_->setEnabled(ros_ok_ && active && !paused_ && has("pause"));
+  resume_button_->setEnabled(ros_ok_ && active && paused_ && has("resume"));
+  cancel_button_->setEnabled(active);
   scan_button_->setEnabled(ros_ok_ && idle_or_paused && has("scan_now"));
   plan_button_->setEnabled(ros_ok_ && idle_or_paused && has("plan_now"));
   execute_button_->setEnabled(ros_ok_ && idle_or_paused && plan_ready_ && has("execute_correction"));
@@ -540,6 +553,12 @@ void CellPanel::onExecuteCorrection() {
 }
 
 void CellPanel::onCancel() {
+  if (!goal_active_ && foreign_active_) {
+    const actionlib_msgs::GoalID id = foreign_goal_;
+    onRosThread([this, id] { cancel_pub_.publish(id); });
+    log(Severity::Warn, "cancel requested for the build started elsewhere: the supervisor stops the robot with the laser off");
+    return;
+  }
   if (!goal_active_) return;
   if (server_connected_) {
     onRosThread([this] { client_->cancelGoal(); });
@@ -605,6 +624,38 @@ void CellPanel::handleActive(int generation) {
 
 void CellPanel::handleFeedback(int generation, const laam_correction::BuildPartFeedback& fb) {
   if (generation != goal_generation_) return;
+  showFeedback(fb);
+}
+
+void CellPanel::handleBuildStatus(const actionlib_msgs::GoalStatusArray& status) {
+  using actionlib_msgs::GoalStatus;
+  const GoalStatus* running = nullptr;
+  for (const auto& g : status.status_list) {
+    const bool live = g.status == GoalStatus::PENDING || g.status == GoalStatus::ACTIVE ||
+                      g.status == GoalStatus::PREEMPTING;
+    if (!live) continue;
+    // This panel's own build is followed through its client; remember its id so that a late
+    // status message about it is not taken for someone else's build.
+    if (goal_active_) own_goal_ids_.insert(g.goal_id.id);
+    else if (!own_goal_ids_.count(g.goal_id.id)) running = &g;
+  }
+  if (goal_active_) return;
+  if (running && (!foreign_active_ || running->goal_id.id != foreign_goal_.id)) {
+    foreign_active_ = true;
+    foreign_goal_ = running->goal_id;
+    paused_ = false;
+    progress_->setValue(0);
+    log(Severity::Info, "a build started elsewhere (laam_build or another panel) is running: following it");
+  } else if (!running && foreign_active_) {
+    foreign_active_ = false;
+    paused_ = false;
+    showStep("");
+    log(Severity::Info, "the build started elsewhere has ended (its outcome is in its build folder)");
+  }
+  updateEnabled();
+}
+
+void CellPanel::showFeedback(const laam_correction::BuildPartFeedback& fb) {
   showStep(fb.step);
   cycle_label_->setText(QString("%1 / %2").arg(fb.cycle).arg(fb.cycles));
   layer_label_->setText(QString("%1 / %2").arg(fb.layer).arg(fb.layers));
@@ -791,8 +842,11 @@ void CellPanel::onPoll() {
     server_connected_ = connected;
     server_known_ = true;
   }
-  supervisor_label_->setText(connected ? (goal_active_ ? (paused_ ? "paused" : "building") : "idle, ready")
-                                       : "not running");
+  supervisor_label_->setText(connected ? (goal_active_ || foreign_active_
+                                              ? QString(paused_ ? "paused" : "building") +
+                                                    (goal_active_ ? "" : " (started elsewhere)")
+                                              : QString("idle, ready"))
+                                       : QString("not running"));
   supervisor_label_->setStyleSheet(connected ? "color: #006000;" : "color: #c00000;");
 
   const bool planner = ok && update_sub_.getNumPublishers() > 0;

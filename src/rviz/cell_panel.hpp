@@ -15,6 +15,7 @@
 #include <actionlib/client/simple_action_client.h>
 #include <dynamic_reconfigure/Config.h>
 #include <dynamic_reconfigure/ConfigDescription.h>
+#include <actionlib_msgs/GoalStatusArray.h>
 #include <laam_correction/BuildPartAction.h>
 #include <laam_correction/DefectReport.h>
 #include <laam_correction/RobotState.h>
@@ -123,6 +124,10 @@ class CellPanel : public rviz::Panel {
   // GUI-thread handlers of posted ROS data.
   void handleActive(int generation);
   void handleFeedback(int generation, const laam_correction::BuildPartFeedback& fb);
+  void showFeedback(const laam_correction::BuildPartFeedback& fb);
+  // A build this panel did not start (laam_build, another panel): watched through the action's
+  // status and feedback topics; pause, resume and cancel work on it too.
+  void handleBuildStatus(const actionlib_msgs::GoalStatusArray& status);
   void handleDone(int generation, const actionlib::SimpleClientGoalState& state,
                   const laam_correction::BuildPartResult* result);
   void handleReport(const laam_correction::DefectReport& report);
@@ -137,7 +142,8 @@ class CellPanel : public rviz::Panel {
   ros::CallbackQueue queue_;
   std::unique_ptr<ros::AsyncSpinner> spinner_;
   std::unique_ptr<Client> client_;
-  ros::Subscriber report_sub_, robot_sub_, description_sub_, update_sub_;
+  ros::Subscriber report_sub_, robot_sub_, description_sub_, update_sub_, status_sub_, feedback_sub_;
+  ros::Publisher cancel_pub_;
   std::shared_ptr<Mailbox> mailbox_;
   std::shared_ptr<std::atomic<bool>> poller_stop_;
 
@@ -146,6 +152,9 @@ class CellPanel : public rviz::Panel {
   bool server_connected_ = false;
   bool server_known_ = false;  // connection state logged at least once
   bool goal_active_ = false;
+  bool foreign_active_ = false;        // a build started elsewhere is running
+  actionlib_msgs::GoalID foreign_goal_;
+  std::set<std::string> own_goal_ids_;  // goals this panel sent (seen on the status topic)
   bool paused_ = false;
   bool plan_ready_ = false;    // last report asked for correction layers not executed yet
   int goal_generation_ = 0;
