@@ -175,7 +175,6 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     pnh.param("print_speed", nominal_.print_speed, nominal_.print_speed);     // m/s
     pnh.param("travel_speed", nominal_.travel_speed, nominal_.travel_speed);  // m/s
     pnh.param("min_on_length", nominal_.min_on_length, nominal_.min_on_length);  // m
-    pnh.param("hatch_angles", nominal_.hatch_angles_rad, nominal_.hatch_angles_rad);  // rad, cycled over layers
     // H_a after a correction is measured with these (the planner nodelet plans with its own, live ones).
     pnh.param("voxel_size", planner_.filter.voxel_size, planner_.filter.voxel_size);  // m
     pnh.param("edge_margin", planner_.edge_margin, planner_.edge_margin);             // m
@@ -474,36 +473,32 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
                    std::to_string(part->min().z()) + " m");
     if (total > part_height + 1e-9) return abort("total_height exceeds the part's height");
 
-    // Build strategy (docs/cell.md, config/strategy_tuned.yaml): read at every goal, so a
-    // `rosparam load` between builds takes effect. Defaults: the paper's method.
-    struct {
-      std::vector<double> hatch_angles;
-      double nominal_edge_inset = 0.0;
-      int nominal_track_stride = 1, correction_rounds = 1;
-      bool final_fill_to_top = false, final_peaks_below_top = false;
-    } strategy;
+    // Build strategy (docs/cell.md, config/strategy_tuned.yaml): read into the spec at every
+    // goal, so a `rosparam load` between builds takes effect. Defaults: the paper's method.
+    laam::BuildSpec spec;
+    spec.nominal = nominal_;
     {
       ros::NodeHandle& pnh = getPrivateNodeHandle();
-      pnh.param("hatch_angles", strategy.hatch_angles, nominal_.hatch_angles_rad);     // rad, cycled over layers
-      pnh.param("nominal_edge_inset", strategy.nominal_edge_inset, 0.0);              // m
-      pnh.param("nominal_track_stride", strategy.nominal_track_stride, 1);            // count
-      pnh.param("correction_rounds", strategy.correction_rounds, 1);                  // count per cycle
-      pnh.param("final_fill_to_top", strategy.final_fill_to_top, false);
-      pnh.param("final_peaks_below_top", strategy.final_peaks_below_top, false);
-      if (strategy.hatch_angles.empty() || strategy.nominal_track_stride < 1 || strategy.correction_rounds < 1 ||
-          !(strategy.nominal_edge_inset >= 0.0 && strategy.nominal_edge_inset < 0.005))
+      pnh.param("hatch_angles", spec.nominal.hatch_angles_rad, nominal_.hatch_angles_rad);  // rad, cycled over layers
+      pnh.param("nominal_edge_inset", spec.nominal.edge_inset, 0.0);      // m
+      pnh.param("nominal_track_stride", spec.nominal.track_stride, 1);    // count
+      pnh.param("correction_rounds", spec.correction_rounds, 1);          // count per cycle
+      pnh.param("final_fill_to_top", spec.final_fill_to_top, false);
+      pnh.param("final_peaks_below_top", spec.final_peaks_below_top, false);
+      if (spec.nominal.hatch_angles_rad.empty() || spec.nominal.track_stride < 1 || spec.correction_rounds < 1 ||
+          !(spec.nominal.edge_inset >= 0.0 && spec.nominal.edge_inset < 0.005))
         return abort("bad build strategy parameters: hatch_angles empty, nominal_track_stride or correction_rounds < 1, "
                      "or nominal_edge_inset outside [0, 0.005) m");
     }
 
     laam::BuildInfo info;
     info.label = std::string(goal->correction ? "corrected" : "open_loop");
-    info.strategy = {{"hatch_angles_rad", strategy.hatch_angles},
-                     {"nominal_edge_inset_m", strategy.nominal_edge_inset},
-                     {"nominal_track_stride", strategy.nominal_track_stride},
-                     {"correction_rounds", strategy.correction_rounds},
-                     {"final_fill_to_top", strategy.final_fill_to_top},
-                     {"final_peaks_below_top", strategy.final_peaks_below_top}};
+    info.strategy = {{"hatch_angles_rad", spec.nominal.hatch_angles_rad},
+                     {"nominal_edge_inset_m", spec.nominal.edge_inset},
+                     {"nominal_track_stride", spec.nominal.track_stride},
+                     {"correction_rounds", spec.correction_rounds},
+                     {"final_fill_to_top", spec.final_fill_to_top},
+                     {"final_peaks_below_top", spec.final_peaks_below_top}};
     {
       // The planner's strategy parameters as they are now (live-tunable there).
       ros::NodeHandle planner(planner_ns_);
@@ -553,7 +548,6 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
       }
     }
 
-    laam::BuildSpec spec;
     // The section just below z: at the part's top (the last scan) it is the top face's outline.
     spec.section_at = [part](double z) {
       laam::SliceOptions o;
@@ -566,15 +560,8 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     spec.correction = goal->correction;
     spec.measure_after_correction = measure_after_correction_;
     spec.planner = planner_;
-    spec.nominal = nominal_;
     spec.nominal.layer_height = h;
     spec.max_cycles = max_cycles_;
-    spec.nominal.hatch_angles_rad = strategy.hatch_angles;
-    spec.nominal.edge_inset = strategy.nominal_edge_inset;
-    spec.nominal.track_stride = strategy.nominal_track_stride;
-    spec.correction_rounds = strategy.correction_rounds;
-    spec.final_fill_to_top = strategy.final_fill_to_top;
-    spec.final_peaks_below_top = strategy.final_peaks_below_top;
 
     RosCell cell(*this, record.get());
     cell.layer_height = h;
