@@ -79,6 +79,27 @@ TEST(RapidTwin, UnreachableTargetFailsWithTheLaserOff) {
   EXPECT_EQ(task->output(motion.program.laser_output), 0);
 }
 
+TEST(RapidTwinFaults, ProgramTimeoutStopsWithTheLaserOff) {
+  DepositionTwin twin(makeHeightGrid(-0.03, 0.03, -0.03, 0.03, 1e-4), quiet());
+  RapidMotion motion;
+  ToolPath path;
+  path.segments.push_back(seg(Point3(-0.010, 0, 0), Point3(0.030, 0, 0), true));  // 2 s of track
+  // The whole program's duration, then a limit that falls inside the track (the retract after
+  // it takes about 1.1 s): the laser is on when the time runs out.
+  DepositionTwin scratch(makeHeightGrid(-0.03, 0.03, -0.03, 0.03, 1e-4), quiet());
+  const double duration = executeToolPathThroughRapid(scratch, *makeRapidTask(motion), path, motion, 0.0);
+  motion.max_program_time = duration - 2.0;
+  auto task = makeRapidTask(motion);
+  try {
+    executeToolPathThroughRapid(twin, *task, path, motion, 0.0);
+    ADD_FAILURE() << "no timeout";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("still running"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(task->output(motion.program.laser_output), 0);
+  EXPECT_EQ(task->state(), rapid::RapidTask::State::Stopped);
+}
+
 TEST(RapidTwin, FinePointProgramBuildsWhatTheMotionProfileModelBuilds) {
   // The twin's calibration uses laam::MotionProfile (trapezoid, 25 ms dwell with the laser on
   // at both ends of every track); the RAPID program with fine-point switching on the emulated

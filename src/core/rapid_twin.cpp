@@ -76,7 +76,12 @@ double executeToolPathThroughRapid(DepositionTwin& twin, rapid::RapidTask& task,
   task.on_io = nullptr;
   task.on_error = nullptr;
   task.on_program_end = nullptr;
-  if (!error.empty()) throw std::runtime_error("executeToolPathThroughRapid: " + error);
+  if (!error.empty()) {
+    // A timeout leaves the program running: stop it and switch the laser off as a fault would.
+    task.emergencyStop();
+    task.setOutput(motion.program.laser_output, 0);
+    throw std::runtime_error("executeToolPathThroughRapid: " + error);
+  }
   return t + task.time() - t0;
 }
 
