@@ -6,7 +6,7 @@
 # laam_build --strategy FILE does both (scripts/demo.sh: its third build).
 supervisor:
   hatch_angles: [0.0, 1.5707963267948966]   # rad: nominal layers alternate 0 / 90 deg
-  nominal_edge_inset: 0.0005                # m: nominal hatch on the section shrunk by half a hatch
+  nominal_edge_inset: 0.00085               # m: nominal hatch on the section shrunk (bead-width compensation)
   nominal_track_stride: 3                   # count: nominal lines in 3 interleaved passes
   correction_rounds: 1                      # count
   final_fill_to_top: true                   # last cycle filled to the final height (nearest layer)

@@ -18,6 +18,10 @@ catchment_efficiency: 0.52     # dimensionless, powder fraction melted in (calib
                                # exactly 0.5 mm layers at 20 mm/s and 1 mm hatch with no heat effect)
 beam_diameter: 0.002           # m, 1/e^2 diameter of the Gaussian melt-pool footprint (Table 1: 2 mm)
 capture_window: 0.010          # m, no deposit when the surface is farther than this from the working plane
+capture_depth: 0.002           # m, footprint cells lower than the surface under the TCP by more than this
+                               # get nothing: powder missing a wall falls past it (0 = off)
+pool_levelling_time: 0.1       # s, surface tension flattens the melt pool (beam-radius disc) with this
+                               # time constant (~ the 0.1 s the pool spends over a point; 0 = off)
 focus_offset: 0.0              # m, working plane = laser_tcp z - focus_offset (the TCP is the focus)
 heat_gain: 1.6                 # 1/s, relative extra catchment per second of recent exposure nearby (calibrated)
 heat_time_constant: 1.0        # s, decay of the heat index (calibrated; ~ cooling of a small Inconel block)

@@ -103,6 +103,51 @@ TEST(DepositionTwin, NoDepositOutsideCaptureWindow) {
   EXPECT_EQ(twin.map().maxZ(), 0.0);
 }
 
+// A track along the edge of a 5 mm wall: the part of the footprint beyond the edge lies 5 mm
+// below the melt pool, so that powder falls past (lost) instead of coating the wall's side.
+TEST(DepositionTwin, PowderMissingAWallFallsPastIt) {
+  auto wall = [] {
+    HeightGrid g = makeHeightGrid(-0.005, 0.005, -0.005, 0.005, 1e-4);
+    for (int iy = 0; iy < g.height; ++iy)
+      for (int ix = 0; ix < g.width; ++ix)
+        if (g.cellX(ix) < 0.0) g.at(ix, iy) = 0.005f;
+    return g;
+  };
+  DepositionParams p = quiet();
+  p.capture_depth = 0.002;
+  DepositionTwin gated(wall(), p);
+  gated.depositMove(Point3(-0.0003, -0.003, 0.005), Point3(-0.0003, 0.003, 0.005), 0.0, 0.3);
+  p.capture_depth = 0.0;
+  DepositionTwin open(wall(), p);
+  open.depositMove(Point3(-0.0003, -0.003, 0.005), Point3(-0.0003, 0.003, 0.005), 0.0, 0.3);
+  // Beside the wall (x > 0) the substrate stays bare with the gate, and gets material without it.
+  EXPECT_EQ(gated.map().sample(0.0005, 0.0), 0.0);
+  EXPECT_GT(open.map().sample(0.0005, 0.0), 1e-5);
+  // The lost share is missing from the mass balance; what was kept is on the map.
+  const double full = nominalDepositionRate(p) * 0.3;
+  EXPECT_NEAR(open.depositedVolume(), full, 1e-6 * full);
+  EXPECT_LT(gated.depositedVolume(), 0.8 * full);
+  EXPECT_GT(gated.depositedVolume(), 0.4 * full);
+  EXPECT_NEAR(mapVolume(gated.map()) - mapVolume(wall()), gated.depositedVolume(), 1e-3 * full);
+}
+
+// Surface tension flattens the pool: with levelling a dwell leaves a flatter top under the beam,
+// and levelling only moves material (same volume on the map).
+TEST(DepositionTwin, PoolLevellingFlattensAndKeepsVolume) {
+  DepositionParams p = quiet();
+  DepositionTwin bare(makeHeightGrid(-0.005, 0.005, -0.005, 0.005, 1e-4), p);
+  p.pool_levelling_time = 0.05;
+  DepositionTwin level(makeHeightGrid(-0.005, 0.005, -0.005, 0.005, 1e-4), p);
+  bare.depositMove(Point3(0, 0, 0), Point3(0, 0, 0), 0.0, 0.3);
+  level.depositMove(Point3(0, 0, 0), Point3(0, 0, 0), 0.0, 0.3);
+  EXPECT_NEAR(level.depositedVolume(), bare.depositedVolume(), 1e-9 * bare.depositedVolume());
+  EXPECT_NEAR(mapVolume(level.map()), level.depositedVolume(), 1e-3 * level.depositedVolume());
+  const double bare_drop = bare.map().sample(0, 0) - bare.map().sample(0.0008, 0);
+  const double level_drop = level.map().sample(0, 0) - level.map().sample(0.0008, 0);
+  EXPECT_LT(level_drop, 0.5 * bare_drop);
+  EXPECT_LT(level.map().maxZ(), bare.map().maxZ());
+}
+
 TEST(DepositionTwin, HeatAccumulationAddsMaterialOnRevisit) {
   DepositionParams p = quiet();
   p.heat_gain = 2.0;
@@ -133,6 +178,12 @@ TEST(DepositionTwin, FlowNoiseIsSeeded) {
 TEST(DepositionTwin, RejectsBadInput) {
   DepositionParams p = quiet();
   p.catchment_efficiency = 1.5;
+  EXPECT_THROW(DepositionTwin(makeHeightGrid(0, 0.01, 0, 0.01, 1e-4), p), std::invalid_argument);
+  p = quiet();
+  p.capture_depth = -0.001;
+  EXPECT_THROW(DepositionTwin(makeHeightGrid(0, 0.01, 0, 0.01, 1e-4), p), std::invalid_argument);
+  p = quiet();
+  p.pool_levelling_time = -1.0;
   EXPECT_THROW(DepositionTwin(makeHeightGrid(0, 0.01, 0, 0.01, 1e-4), p), std::invalid_argument);
   DepositionTwin twin(makeHeightGrid(0, 0.01, 0, 0.01, 1e-4), quiet());
   EXPECT_THROW(twin.depositMove(Point3(0, 0, 0), Point3(0, 0, 0), 1.0, 0.5), std::invalid_argument);
@@ -195,9 +246,10 @@ TEST(OpenLoopBuild, PaperUncorrectedPartVolumeErrorAndSaddle) {
   const double sides = meanIn(g, 0.013, 0.0145, -0.010, 0.010);          // first / last tracks
   const double sides2 = meanIn(g, -0.0145, -0.013, -0.010, 0.010);
   // Mean height near the nominal 16 mm, rising toward the track ends, falling toward the sides.
+  // (Pool levelling spreads the track-end build-up over the melt pool: ~0.35 mm in these bands.)
   EXPECT_NEAR(centre, 0.016, 0.001);
-  EXPECT_GT(track_ends - centre, 0.0008);
-  EXPECT_GT(track_ends2 - centre, 0.0008);
+  EXPECT_GT(track_ends - centre, 0.00025);
+  EXPECT_GT(track_ends2 - centre, 0.00025);
   EXPECT_LT(sides - centre, -0.0001);
   EXPECT_LT(sides2 - centre, -0.0001);
 }

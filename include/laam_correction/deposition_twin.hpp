@@ -57,6 +57,12 @@ struct DepositionParams {
   double beam_diameter = 0.002;             // m (Table 1), melt-pool footprint diameter
   double capture_window = 0.010;            // m: no deposit when the surface is farther than this
                                             // from the working plane (laser fired in the air)
+  double capture_depth = 0.002;             // m: footprint cells lower than the surface under the TCP
+                                            // by more than this get nothing (powder falling past a
+                                            // wall, not coating it); 0 = off
+  double pool_levelling_time = 0.1;         // s: time constant with which surface tension flattens
+                                            // the melt pool (disc of the beam radius, captured cells
+                                            // only); ~ the 0.1 s the pool spends over a point; 0 = off
   double focus_offset = 0.0;                // m, working plane = laser TCP z - focus_offset
   double heat_gain = 1.6;                   // 1/s (calibrated): relative extra catchment per second of recent
                                             // exposure (heat accumulation, e.g. at turnarounds)
@@ -94,6 +100,7 @@ class DepositionTwin {
   void depositAt(const Point3& p, double dt);
   double heatAt(const Point2& p) const;
   void addHeat(const Point2& p, double dt);
+  void levelPool(const Point3& p, float floor_z, double dt);
 
   HeightGrid map_;
   DepositionParams params_;
@@ -110,6 +117,7 @@ class DepositionTwin {
   std::normal_distribution<double> normal_{0.0, 1.0};
   double flow_state_ = 0.0;
   std::vector<float> kernel_w_;    // scratch
+  std::vector<std::size_t> pool_cells_;  // scratch
 };
 
 // Nominal part top as a height function z(x, y), m.

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "laam_correction/toolpath_assembly.hpp"
@@ -76,14 +77,14 @@ DepositionTwin::DepositionTwin(HeightGrid initial, const DepositionParams& param
     : params_(params), rng_(params.seed) {
   const auto& p = params_;
   if (!(p.powder_mass_flow >= 0) || !(p.density > 0) || !(p.catchment_efficiency >= 0) ||
-      !(p.catchment_efficiency <= 1) || !(p.beam_diameter > 0) || !(p.capture_window > 0) ||
+      !(p.catchment_efficiency <= 1) || !(p.beam_diameter > 0) || !(p.capture_window > 0) || !(p.capture_depth >= 0) || !(p.pool_levelling_time >= 0) ||
       !(p.heat_gain >= 0) || !(p.heat_time_constant > 0) || !(p.heat_radius > 0) ||
       !(p.flow_noise >= 0) || !(p.flow_noise_time > 0) || !(p.max_step > 0) || !(p.max_dt > 0) ||
       !finite(p.focus_offset))
     throw std::invalid_argument(
         "deposition twin: need powder_mass_flow >= 0, density > 0, 0 <= catchment_efficiency <= 1, "
         "beam_diameter, capture_window, heat_time_constant, heat_radius, flow_noise_time, max_step, "
-        "max_dt > 0, heat_gain >= 0, flow_noise >= 0");
+        "max_dt > 0, heat_gain >= 0, flow_noise >= 0, capture_depth >= 0, pool_levelling_time >= 0");
   reset(std::move(initial));
 }
 
@@ -145,7 +146,11 @@ void DepositionTwin::depositAt(const Point3& p, double dt) {
   const double res = map_.resolution;
   // Capture gate: material only joins the surface near the working plane.
   const double plane = p.z() - params_.focus_offset;
-  if (std::abs(map_.sample(p.x(), p.y()) - plane) > params_.capture_window) return;
+  const double pool = map_.sample(p.x(), p.y());
+  if (std::abs(pool - plane) > params_.capture_window) return;
+  // Powder landing on a cell far below the melt pool (beside a wall) falls past it: lost.
+  const float floor_z = params_.capture_depth > 0 ? float(pool - params_.capture_depth)
+                                                  : -std::numeric_limits<float>::infinity();
   const double flow = std::max(0.0, 1.0 + flow_state_);
   const double heat = 1.0 + params_.heat_gain * heatAt(p.head<2>());
   const double volume = nominalDepositionRate(params_) * flow * heat * dt;
@@ -192,11 +197,38 @@ void DepositionTwin::depositAt(const Point3& p, double dt) {
   for (int iy = y0; iy <= y1; ++iy)
     for (int ix = x0; ix <= x1; ++ix) {
       const float w = kernel_w_[std::size_t(iy - y0) * nw + (ix - x0)];
-      if (w <= 0) continue;
+      if (w <= 0 || map_.at(ix, iy) < floor_z) continue;
       map_.at(ix, iy) += float(scale * w);
       added += w;
     }
   deposited_ += scale * added * res * res;
+  levelPool(p, floor_z, dt);
+}
+
+void DepositionTwin::levelPool(const Point3& p, float floor_z, double dt) {
+  // Surface tension flattens the liquid pool: captured cells under the melt pool (disc of the
+  // beam radius) relax toward their mean height. Toward the plain mean, so volume is conserved.
+  if (!(params_.pool_levelling_time > 0)) return;
+  const double res = map_.resolution, R = params_.beam_diameter / 2.0, R2 = R * R;
+  const int x0 = std::max(0, int(std::ceil((p.x() - R - map_.origin_x) / res)));
+  const int x1 = std::min(map_.width - 1, int(std::floor((p.x() + R - map_.origin_x) / res)));
+  const int y0 = std::max(0, int(std::ceil((p.y() - R - map_.origin_y) / res)));
+  const int y1 = std::min(map_.height - 1, int(std::floor((p.y() + R - map_.origin_y) / res)));
+  pool_cells_.clear();
+  double sum = 0.0;
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix) {
+      const double dx = map_.cellX(ix) - p.x(), dy = map_.cellY(iy) - p.y();
+      if (dx * dx + dy * dy > R2) continue;
+      const std::size_t i = std::size_t(iy) * map_.width + ix;
+      if (map_.z[i] < floor_z) continue;
+      pool_cells_.push_back(i);
+      sum += map_.z[i];
+    }
+  if (pool_cells_.size() < 2) return;
+  const double mean = sum / double(pool_cells_.size());
+  const double beta = 1.0 - std::exp(-dt / params_.pool_levelling_time);
+  for (std::size_t i : pool_cells_) map_.z[i] += float(beta * (mean - map_.z[i]));
 }
 
 void DepositionTwin::depositMove(const Point3& a, const Point3& b, double t0, double t1) {

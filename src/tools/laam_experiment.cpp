@@ -191,7 +191,7 @@ void drawProfiles(const std::string& path, const std::vector<std::pair<std::stri
 // The build strategy of the "strategy" build: what a real cell can change besides the paper's
 // planner (docs/experiment.md). Defaults = the tuned set.
 struct Strategy {
-  double nominal_inset = 0.0005;  // m, nominal hatch on the section shrunk by this
+  double nominal_inset = 0.00085;  // m, nominal hatch on the section shrunk by this
   bool nominal_cross = true;      // nominal layers alternate 0 / 90 deg
   int nominal_stride = 3;         // nominal tracks in 3 interleaved passes
   int stride = 3;                 // correction tracks in 3 interleaved passes
@@ -234,7 +234,11 @@ int main(int argc, char** argv) {
       "--motion rapid: fine_points (SetDO at fine points, the cell's config/bridge.yaml) or trigger (TriggL, flying track ends)")(
       "heat-gain", po::value(&dep.heat_gain)->default_value(dep.heat_gain), "twin heat_gain (1/s)")(
       "heat-time-constant", po::value(&dep.heat_time_constant)->default_value(dep.heat_time_constant), "twin heat_time_constant (s)")(
-      "catchment", po::value(&dep.catchment_efficiency)->default_value(dep.catchment_efficiency), "twin catchment_efficiency");
+      "catchment", po::value(&dep.catchment_efficiency)->default_value(dep.catchment_efficiency), "twin catchment_efficiency")(
+      "capture-depth", po::value(&dep.capture_depth)->default_value(dep.capture_depth),
+      "twin capture_depth (m): footprint cells this far below the surface under the TCP get nothing; 0 = off")(
+      "pool-levelling-time", po::value(&dep.pool_levelling_time)->default_value(dep.pool_levelling_time),
+      "twin pool_levelling_time (s): melt-pool flattening time constant; 0 = off");
   po::options_description sopts("Build strategy of the third build (m, s)");
   sopts.add_options()(
       "nominal-inset", po::value(&st.nominal_inset)->default_value(st.nominal_inset), "nominal hatch on the section shrunk by this (m)")(
