@@ -19,6 +19,7 @@ find_package(CGAL REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost REQUIRED COMPONENTS program_options)
+find_package(yaml-cpp REQUIRED)  # laam_experiment reads config/bridge.yaml without ROS
 
 add_message_files(FILES ToolSegment.msg ToolPath.msg DefectReport.msg RobotState.msg HeightMap.msg)
 add_service_files(FILES GetResolution.srv SetResolution.srv GetAvailableResolutions.srv PlanCorrection.srv)
@@ -67,7 +68,8 @@ target_link_libraries(make_synthetic_scan laam_core Boost::program_options)
 
 # The paper's experiment on the deposition twin, through the same build-cycle code as the cell.
 add_executable(laam_experiment src/tools/laam_experiment.cpp)
-target_link_libraries(laam_experiment laam_core Boost::program_options)
+target_link_libraries(laam_experiment laam_core Boost::program_options ${YAML_CPP_LIBRARIES})
+target_include_directories(laam_experiment PRIVATE ${YAML_CPP_INCLUDE_DIR})
 
 install(TARGETS laam_core plan_correction make_synthetic_scan laam_experiment
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

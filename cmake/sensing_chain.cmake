@@ -18,6 +18,12 @@ if(CATKIN_ENABLE_TESTING)
   laam_add_core_gtest(test_deposition_twin test/test_deposition_twin.cpp)
   laam_add_core_gtest(test_twin_follower test/test_twin_follower.cpp)
   laam_add_core_gtest(test_rapid_twin test/test_rapid_twin.cpp)
+  # RapidMotion's defaults against config/bridge.yaml and cell.launch, read as the tool reads them.
+  laam_add_core_gtest(test_rapid_motion_config test/test_rapid_motion_config.cpp)
+  target_include_directories(test_rapid_motion_config PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/tools ${YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(test_rapid_motion_config ${YAML_CPP_LIBRARIES})
+  target_compile_definitions(test_rapid_motion_config PRIVATE LAAM_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config"
+                             LAAM_LAUNCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}/launch")
 
   laam_add_core_gtest(test_scanner_model test/test_scanner_model.cpp)
 

@@ -32,6 +32,7 @@
 #include "laam_correction/ToolPath.h"
 #include "laam_correction/egm_receiver.hpp"
 #include "laam_correction/program_validator.hpp"
+#include "laam_correction/rapid_print_config.hpp"
 #include "laam_correction/rapid_writer.hpp"
 #include "laam_correction/rws_client.hpp"
 #include "toolpath_conversions.hpp"
@@ -39,25 +40,18 @@
 namespace laam_correction {
 namespace {
 
-// [x, y, z] parameter (unit in the caller's comment); the default when the parameter is absent.
-Eigen::Vector3d vectorParam(ros::NodeHandle& pnh, const std::string& name, const Eigen::Vector3d& fallback) {
-  std::vector<double> v;
-  if (!pnh.getParam(name, v)) return fallback;
-  if (v.size() != 3 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
-    throw std::invalid_argument("RapidBridge: ~" + name + " needs 3 finite numbers [x, y, z]");
-  return Eigen::Vector3d(v[0], v[1], v[2]);
-}
-
-// Unit quaternion parameter in ROS order [x, y, z, w]; normalised, a zero quaternion is refused.
-Eigen::Quaterniond quaternionParam(ros::NodeHandle& pnh, const std::string& name,
-                                   const Eigen::Quaterniond& fallback) {
-  std::vector<double> v;
-  if (!pnh.getParam(name, v)) return fallback;
-  const double n = v.size() == 4 ? std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]) : 0.0;
-  if (v.size() != 4 || !std::isfinite(n) || n < 1e-6)
-    throw std::invalid_argument("RapidBridge: ~" + name + " needs a non-zero quaternion [x, y, z, w]");
-  return Eigen::Quaterniond(v[3] / n, v[0] / n, v[1] / n, v[2] / n);
-}
+// ROS parameters as a source for laam::readRapidPrintOptions: an absent key keeps the default,
+// a key of the wrong type is an error (not silently the default).
+struct RosParamSource {
+  ros::NodeHandle& nh;
+  template <class T>
+  bool get(const std::string& key, T& value) {
+    if (!nh.hasParam(key)) return false;
+    if (!nh.getParam(key, value))
+      throw std::invalid_argument("RapidBridge: ~" + key + " has the wrong type (see config/bridge.yaml)");
+    return true;
+  }
+};
 
 }  // namespace
 
@@ -248,43 +242,20 @@ void RapidBridgeNodelet::loadParameters(ros::NodeHandle& pnh) {
   pnh.param("max_travel_speed", limits_.max_travel_speed, limits_.max_travel_speed);  // m/s
   laam::checkProgramLimits(limits_);
   // RAPID generation (docs/rapid.md).
-  pnh.param("travel_speed", print_options_.travel_speed, print_options_.travel_speed);  // m/s
-  pnh.param("approach_height", print_options_.approach_height, print_options_.approach_height);  // m
-  pnh.param("retract_height", print_options_.retract_height, print_options_.retract_height);  // m
-  pnh.param("laser_on_lag", print_options_.laser_on_lag, 0.0);    // s
-  pnh.param("laser_off_lag", print_options_.laser_off_lag, 0.0);  // s
-  pnh.param<std::string>("laser_output", print_options_.laser_output, "doLaserOn");
-  // "trigger": TriggL switches at path positions, flying track ends; "fine_points": SetDO at
-  // standstill, a fine point and a dwell at both track ends (docs/rapid.md).
-  const std::string switching = pnh.param<std::string>("laser_switching", "trigger");
-  if (switching == "fine_points")
-    print_options_.laser_switching = laam::RapidPrintOptions::LaserSwitching::FinePoints;
-  else if (switching != "trigger")
-    throw std::invalid_argument("RapidBridge: ~laser_switching must be 'trigger' or 'fine_points', not '" + switching + "'");
-  pnh.param("fine_point_dwell", print_options_.fine_point_dwell, print_options_.fine_point_dwell);  // s
+  // RAPID generation (docs/rapid.md): travel, laser switching, tool and work object, read by the
+  // same reader laam_experiment uses on config/bridge.yaml (rapid_print_config.hpp).
+  RosParamSource params{pnh};
+  laam::readRapidPrintOptions(params, print_options_, "RapidBridge");
   pnh.param<std::string>("scan_trigger_output", scan_options_.scan_trigger_output, "doScanTrigger");
   pnh.param("scan_speed", scan_options_.scan_speed, scan_options_.scan_speed);  // m/s
-  // Tool and work object of the generated RAPID (docs/rapid_bridge.md, config/bridge.yaml). ABB
-  // conventions: positions in ABB's tool0 (z = flange normal; the URDF's tool0 has x there),
-  // quaternions [x, y, z, w] (ROS order; written to RAPID as [w, x, y, z]).
-  print_options_.tool.head_offset = vectorParam(pnh, "tool_offset", print_options_.tool.head_offset);  // m
-  pnh.param("tool_standoff", print_options_.tool.standoff, print_options_.tool.standoff);              // m
-  print_options_.tool.orientation = quaternionParam(pnh, "tool_orientation", print_options_.tool.orientation);
-  scan_options_.tool.head_offset = vectorParam(pnh, "scanner_tool_offset", scan_options_.tool.head_offset);  // m
-  scan_options_.tool.orientation =
-      quaternionParam(pnh, "scanner_tool_orientation", scan_options_.tool.orientation);
+  scan_options_.tool.head_offset = laam::rapid_config_detail::vector3(
+      params, "scanner_tool_offset", scan_options_.tool.head_offset, "RapidBridge");  // m, ABB tool0
+  scan_options_.tool.orientation = laam::rapid_config_detail::quaternion(
+      params, "scanner_tool_orientation", scan_options_.tool.orientation, "RapidBridge");
   // One payload on the flange (head + scanner): the same load in both tooldata.
-  pnh.param("tool_mass", print_options_.tool.mass, print_options_.tool.mass);  // kg
-  print_options_.tool.centre_of_gravity =
-      vectorParam(pnh, "tool_cog", print_options_.tool.centre_of_gravity);  // m, ABB tool0
-  print_options_.tool.inertia = vectorParam(pnh, "tool_inertia", print_options_.tool.inertia);  // kg m^2
   scan_options_.tool.mass = print_options_.tool.mass;
   scan_options_.tool.centre_of_gravity = print_options_.tool.centre_of_gravity;
   scan_options_.tool.inertia = print_options_.tool.inertia;
-  print_options_.wobj.oframe.position = vectorParam(pnh, "wobj_oframe", print_options_.wobj.oframe.position);  // m
-  print_options_.wobj.oframe.orientation =
-      quaternionParam(pnh, "wobj_oframe_orientation", print_options_.wobj.oframe.orientation);
-  pnh.param<std::string>("wobj_ufmec", print_options_.wobj.ufmec, print_options_.wobj.ufmec);  // mech. unit
   scan_options_.wobj = print_options_.wobj;
   scan_options_.travel_speed = print_options_.travel_speed;
   scan_options_.approach_height = print_options_.approach_height;

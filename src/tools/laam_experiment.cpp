@@ -17,7 +17,9 @@
 #include "laam_correction/build_runner.hpp"
 #include "laam_correction/deposition_twin.hpp"
 #include "laam_correction/plan_json.hpp"
+#include "laam_correction/rapid_print_config.hpp"
 #include "laam_correction/rapid_twin.hpp"
+#include "yaml_param_source.hpp"
 
 namespace po = boost::program_options;
 using namespace laam;
@@ -211,7 +213,8 @@ int main(int argc, char** argv) {
   int layers = 32, per_cycle = 8;
   double edge_margin = 0.001;
   bool quick = false, open_only = false;
-  std::string motion_model = "profile", laser_switching = "fine_points";
+  std::string motion_model = "profile", laser_switching, bridge_config;
+  RapidMotion rapid_motion;  // the simulated cell's values (config/bridge.yaml, cell.launch)
   DepositionParams dep;
   Strategy st;
   po::options_description opts(
@@ -230,8 +233,14 @@ int main(int argc, char** argv) {
       "open-loop-only", po::bool_switch(&open_only), "build only the open-loop part (calibration)")(
       "motion", po::value(&motion_model)->default_value(motion_model),
       "robot motion: profile (MotionProfile: fine points, dwell) or rapid (the cell's RAPID program on the emulated controller)")(
-      "laser-switching", po::value(&laser_switching)->default_value(laser_switching),
-      "--motion rapid: fine_points (SetDO at fine points, the cell's config/bridge.yaml) or trigger (TriggL, flying track ends)")(
+      "laser-switching", po::value(&laser_switching),
+      "--motion rapid: fine_points (SetDO at fine points, the cell's config/bridge.yaml) or trigger (TriggL, flying track ends); overrides --bridge-config")(
+      "bridge-config", po::value(&bridge_config),
+      "--motion rapid: the RapidBridge parameter file (config/bridge.yaml) to take tool, work object and laser switching from; default: the simulated cell's values")(
+      "controller-acceleration", po::value(&rapid_motion.controller.tcp_acceleration)->default_value(rapid_motion.controller.tcp_acceleration),
+      "--motion rapid: the emulated controller's TCP acceleration (m/s^2; cell.launch passes it to abb_controller_emulator)")(
+      "controller-settle-time", po::value(&rapid_motion.controller.settle_time)->default_value(rapid_motion.controller.settle_time),
+      "--motion rapid: the emulated controller's settle time at fine points (s; cell.launch)")(
       "heat-gain", po::value(&dep.heat_gain)->default_value(dep.heat_gain), "twin heat_gain (1/s)")(
       "heat-time-constant", po::value(&dep.heat_time_constant)->default_value(dep.heat_time_constant), "twin heat_time_constant (s)")(
       "catchment", po::value(&dep.catchment_efficiency)->default_value(dep.catchment_efficiency), "twin catchment_efficiency")(
@@ -266,9 +275,13 @@ int main(int argc, char** argv) {
     const PolygonWithHoles section = makeRectangle(0, 0, 0.030, 0.030);
     dep.seed = seed;
     if (motion_model != "profile" && motion_model != "rapid") throw std::invalid_argument("--motion must be profile or rapid");
-    RapidMotion rapid_motion;
+    if (!bridge_config.empty()) {
+      YamlParamSource file(bridge_config);
+      readRapidPrintOptions(file, rapid_motion.program, bridge_config);
+    }
     if (laser_switching == "trigger") rapid_motion.program.laser_switching = RapidPrintOptions::LaserSwitching::Trigger;
-    else if (laser_switching != "fine_points") throw std::invalid_argument("--laser-switching must be fine_points or trigger");
+    else if (laser_switching == "fine_points") rapid_motion.program.laser_switching = RapidPrintOptions::LaserSwitching::FinePoints;
+    else if (!laser_switching.empty()) throw std::invalid_argument("--laser-switching must be fine_points or trigger");
     MotionProfile motion;
     if (fine_dwell >= 0) motion.fine_point_dwell = fine_dwell;
 
