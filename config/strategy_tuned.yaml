@@ -1,6 +1,6 @@
 # Build strategy tuned on the deposition twin (docs/experiment.md, laam_experiment's "strategy"
-# build; offline with the cell's RAPID motion: 831 mm^3 against 1428 mm^3 with the paper's
-# planner settings). Two parts, because the planner owns its parameters (live-tunable):
+# build; offline with the cell's RAPID motion, seed 1: 261.7 mm^3 against 1518.4 mm^3 with the
+# paper's settings; on the simulated cell 291.6 / 296.9 mm^3; paper: 334.1 mm^3). Two parts, because the planner owns its parameters (live-tunable):
 # supervisor: keys are /laam/supervisor parameters (read at each goal), planner: keys are the
 # correction planner's dynamic_reconfigure parameters.
 # laam_build --strategy FILE does both (scripts/demo.sh: its third build).

@@ -7,6 +7,9 @@
 // f a seeded Ornstein-Uhlenbeck powder-flow fluctuation) and is spread over the melt-pool
 // footprint (Gaussian, 1/e^2 diameter = beam diameter, cut at 3 sigma) around the laser TCP. Time spent
 // at one spot (dwell at fine points, slow-down at track ends) therefore builds up material.
+// Footprint cells more than capture_depth below the surface under the TCP get nothing (powder
+// falling past a wall), and the melt pool (captured cells within the beam radius) relaxes toward
+// its mean height with pool_levelling_time (surface tension), which keeps wall edges square.
 // Units: metres, seconds, kilograms; workpiece frame, z up.
 #pragma once
 

@@ -77,7 +77,8 @@ DepositionTwin::DepositionTwin(HeightGrid initial, const DepositionParams& param
     : params_(params), rng_(params.seed) {
   const auto& p = params_;
   if (!(p.powder_mass_flow >= 0) || !(p.density > 0) || !(p.catchment_efficiency >= 0) ||
-      !(p.catchment_efficiency <= 1) || !(p.beam_diameter > 0) || !(p.capture_window > 0) || !(p.capture_depth >= 0) || !(p.pool_levelling_time >= 0) ||
+      !(p.catchment_efficiency <= 1) || !(p.beam_diameter > 0) || !(p.capture_window > 0) ||
+      !(p.capture_depth >= 0) || !(p.pool_levelling_time >= 0) ||
       !(p.heat_gain >= 0) || !(p.heat_time_constant > 0) || !(p.heat_radius > 0) ||
       !(p.flow_noise >= 0) || !(p.flow_noise_time > 0) || !(p.max_step > 0) || !(p.max_dt > 0) ||
       !finite(p.focus_offset))
