@@ -10,7 +10,7 @@ supervisor:
   nominal_track_stride: 3                   # count: nominal lines in 3 interleaved passes
   correction_rounds: 1                      # count
   final_fill_to_top: true                   # last cycle filled to the final height (nearest layer)
-  final_peaks_below_top: false
+  final_peaks_below_top: true              # last cycle: only as many nominal layers as keep the peaks below the top; correction fills the rest
 planner:
   track_stride: 3                           # count: correction lines in 3 interleaved passes
   alternate_hatch: true                     # odd correction layers on the perpendicular hatch

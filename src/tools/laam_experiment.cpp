@@ -203,7 +203,7 @@ struct Strategy {
   double min_on = PlannerParams{}.min_on_length;  // m
   int rounds = 1;
   bool fill_to_top = true;        // last cycle filled to the final height (nearest layer)
-  bool peaks_below = false;       // last cycle's nominal layers keep the peaks below the top
+  bool peaks_below = true;        // last cycle's nominal layers keep the peaks below the top
 };
 
 int main(int argc, char** argv) {
