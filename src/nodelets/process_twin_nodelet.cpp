@@ -49,6 +49,7 @@ class ProcessTwinNodelet : public nodelet::Nodelet {
     d.beam_diameter = pnh.param("beam_diameter", d.beam_diameter);           // m
     d.capture_window = pnh.param("capture_window", d.capture_window);        // m
     d.capture_depth = pnh.param("capture_depth", d.capture_depth);           // m, 0 = off
+    d.pool_levelling_time = pnh.param("pool_levelling_time", d.pool_levelling_time);  // s, 0 = off
     d.focus_offset = pnh.param("focus_offset", d.focus_offset);              // m
     d.heat_gain = pnh.param("heat_gain", d.heat_gain);                       // 1/s
     d.heat_time_constant = pnh.param("heat_time_constant", d.heat_time_constant);  // s
