@@ -53,9 +53,9 @@ BuildOutcome runBuild(const BuildSpec& spec, CellBackend& cell, const BuildObser
   auto step = [&](BuildStep s, int cycle, int layer, int layers) {
     if (obs.on_step) obs.on_step(s, cycle, layer, layers);
   };
-  auto cancelled = [&] { return obs.cancelled && obs.cancelled(); };
-
   BuildOutcome out;
+  // Polled before every step, so a pause holds where it says; true: return `out` as it is.
+  auto cancelled = [&] { return out.cancelled = obs.cancelled && obs.cancelled(); };
   const double h = spec.layer_height;
   const int per_cycle = static_cast<int>(std::lround(spec.cycle_height / h));
   int n = std::min(per_cycle, static_cast<int>(std::lround(spec.total_height / h)));
@@ -71,10 +71,7 @@ BuildOutcome runBuild(const BuildSpec& spec, CellBackend& cell, const BuildObser
     rec.nominal_layers = n;
     // 1. Deposit n_i layers on the measured surface: layer j's focus sits on height + j h.
     for (int j = 0; j < n; ++j) {
-      if (cancelled()) {
-        out.cancelled = true;
-        return out;
-      }
+      if (cancelled()) return out;
       step(BuildStep::Deposit, cycle, j + 1, n);
       const double z = height + j * h;
       // Never above the part's top (a low part's last cycle aims its layers up to it).
@@ -89,20 +86,14 @@ BuildOutcome runBuild(const BuildSpec& spec, CellBackend& cell, const BuildObser
     const double nominal_top = height + n * h;
 
     // 2. Suspend and scan.
-    if (cancelled()) {
-      out.cancelled = true;
-      return out;
-    }
+    if (cancelled()) return out;
     step(BuildStep::Scan, cycle, 0, n);
     Cloud::Ptr scan = cell.scan(cycle, "after deposition");
     // The nominal top may lie up to h/2 above the part's top (n_i rounds); the top face then.
     const auto section = spec.section_at(std::min(nominal_top, spec.total_height));
 
     // 3. Plan straight from the point cloud.
-    if (cancelled()) {  // polled before every step, so a pause holds where it says
-      out.cancelled = true;
-      return out;
-    }
+    if (cancelled()) return out;
     step(BuildStep::Plan, cycle, 0, n);
     if (section.size() != 1)
       throw std::invalid_argument("the planner takes one cross-section polygon (with holes) per height");
@@ -131,10 +122,7 @@ BuildOutcome runBuild(const BuildSpec& spec, CellBackend& cell, const BuildObser
       CorrectionPlan plan = rec.plan;
       for (int round = 1; round <= std::max(1, spec.correction_rounds); ++round) {
         if (!plan.correct || plan.layers.empty()) break;
-        if (cancelled()) {
-          out.cancelled = true;
-          return out;
-        }
+        if (cancelled()) return out;
         step(BuildStep::Correct, cycle, 0, static_cast<int>(plan.layers.size()));
         cell.execute(plan.toolpath, "cycle " + std::to_string(cycle) + " correction" +
                                         (round > 1 ? " round " + std::to_string(round) : std::string()));
@@ -151,10 +139,7 @@ BuildOutcome runBuild(const BuildSpec& spec, CellBackend& cell, const BuildObser
           rec.peak_after = std::max(plan.z_max, top + (pp.fill_to_nearest ? 0.5 : 1.0) * h);
           break;
         }
-        if (cancelled()) {
-          out.cancelled = true;
-          return out;
-        }
+        if (cancelled()) return out;
         step(BuildStep::Measure, cycle, 0, n);
         Cloud::Ptr again = cell.scan(cycle, "after correction");
         const SurfaceStats s = measureSurface(*again, section, pp.filter, pp.edge_margin);
@@ -162,10 +147,7 @@ BuildOutcome runBuild(const BuildSpec& spec, CellBackend& cell, const BuildObser
         rec.delta_h_after = s.max - s.min;
         rec.peak_after = s.max;
         if (round < spec.correction_rounds) {
-          if (cancelled()) {
-            out.cancelled = true;
-            return out;
-          }
+          if (cancelled()) return out;
           step(BuildStep::Plan, cycle, 0, n);
           plan = cell.plan(*again, section.front(), pp, cycle);
         }
