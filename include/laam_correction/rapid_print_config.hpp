@@ -19,11 +19,10 @@
 
 namespace laam {
 
-namespace rapid_config_detail {
-
+// [x, y, z] (finite numbers); `fallback` when the key is absent.
 template <class Source>
-Eigen::Vector3d vector3(Source& src, const std::string& key, const Eigen::Vector3d& fallback,
-                        const std::string& who) {
+Eigen::Vector3d readVector3(Source& src, const std::string& key, const Eigen::Vector3d& fallback,
+                            const std::string& who) {
   std::vector<double> v;
   if (!src.get(key, v)) return fallback;
   if (v.size() != 3 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
@@ -33,8 +32,8 @@ Eigen::Vector3d vector3(Source& src, const std::string& key, const Eigen::Vector
 
 // Unit quaternion in ROS order [x, y, z, w]; normalised, a zero quaternion is refused.
 template <class Source>
-Eigen::Quaterniond quaternion(Source& src, const std::string& key, const Eigen::Quaterniond& fallback,
-                              const std::string& who) {
+Eigen::Quaterniond readQuaternion(Source& src, const std::string& key, const Eigen::Quaterniond& fallback,
+                                  const std::string& who) {
   std::vector<double> v;
   if (!src.get(key, v)) return fallback;
   const double n = v.size() == 4 ? std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]) : 0.0;
@@ -43,47 +42,45 @@ Eigen::Quaterniond quaternion(Source& src, const std::string& key, const Eigen::
   return Eigen::Quaterniond(v[3] / n, v[0] / n, v[1] / n, v[2] / n);
 }
 
+// A scalar or string; unchanged when the key is absent.
 template <class Source, class T>
-void scalar(Source& src, const std::string& key, T& value) {
+void readScalar(Source& src, const std::string& key, T& value) {
   T v = value;
   if (src.get(key, v)) value = v;
 }
-
-}  // namespace rapid_config_detail
 
 // Reads into `o` the print options config/bridge.yaml carries (units there: m, s, kg, kg m^2;
 // quaternions [x, y, z, w]); absent keys leave `o` as it is. `who` prefixes error messages.
 // Throws std::invalid_argument for a malformed value or an unknown laser_switching.
 template <class Source>
 void readRapidPrintOptions(Source& src, RapidPrintOptions& o, const std::string& who) {
-  namespace d = rapid_config_detail;
-  d::scalar(src, "travel_speed", o.travel_speed);        // m/s
-  d::scalar(src, "approach_height", o.approach_height);  // m
-  d::scalar(src, "retract_height", o.retract_height);    // m
-  d::scalar(src, "laser_on_lag", o.laser_on_lag);        // s
-  d::scalar(src, "laser_off_lag", o.laser_off_lag);      // s
-  d::scalar(src, "laser_output", o.laser_output);
+  readScalar(src, "travel_speed", o.travel_speed);        // m/s
+  readScalar(src, "approach_height", o.approach_height);  // m
+  readScalar(src, "retract_height", o.retract_height);    // m
+  readScalar(src, "laser_on_lag", o.laser_on_lag);        // s
+  readScalar(src, "laser_off_lag", o.laser_off_lag);      // s
+  readScalar(src, "laser_output", o.laser_output);
   // "trigger": TriggL switches at path positions, flying track ends; "fine_points": SetDO at
   // standstill, a fine point and a dwell at both track ends (docs/rapid.md).
   std::string switching = o.laser_switching == RapidPrintOptions::LaserSwitching::FinePoints ? "fine_points" : "trigger";
-  d::scalar(src, "laser_switching", switching);
+  readScalar(src, "laser_switching", switching);
   if (switching == "fine_points")
     o.laser_switching = RapidPrintOptions::LaserSwitching::FinePoints;
   else if (switching == "trigger")
     o.laser_switching = RapidPrintOptions::LaserSwitching::Trigger;
   else
     throw std::invalid_argument(who + ": laser_switching must be 'trigger' or 'fine_points', not '" + switching + "'");
-  d::scalar(src, "fine_point_dwell", o.fine_point_dwell);  // s
+  readScalar(src, "fine_point_dwell", o.fine_point_dwell);  // s
   // Tool and work object (ABB conventions: positions in ABB's tool0, z = flange normal).
-  o.tool.head_offset = d::vector3(src, "tool_offset", o.tool.head_offset, who);  // m
-  d::scalar(src, "tool_standoff", o.tool.standoff);                            // m
-  o.tool.orientation = d::quaternion(src, "tool_orientation", o.tool.orientation, who);
-  d::scalar(src, "tool_mass", o.tool.mass);                                                // kg
-  o.tool.centre_of_gravity = d::vector3(src, "tool_cog", o.tool.centre_of_gravity, who);  // m, ABB tool0
-  o.tool.inertia = d::vector3(src, "tool_inertia", o.tool.inertia, who);                  // kg m^2
-  o.wobj.oframe.position = d::vector3(src, "wobj_oframe", o.wobj.oframe.position, who);   // m
-  o.wobj.oframe.orientation = d::quaternion(src, "wobj_oframe_orientation", o.wobj.oframe.orientation, who);
-  d::scalar(src, "wobj_ufmec", o.wobj.ufmec);
+  o.tool.head_offset = readVector3(src, "tool_offset", o.tool.head_offset, who);  // m
+  readScalar(src, "tool_standoff", o.tool.standoff);                            // m
+  o.tool.orientation = readQuaternion(src, "tool_orientation", o.tool.orientation, who);
+  readScalar(src, "tool_mass", o.tool.mass);                                                // kg
+  o.tool.centre_of_gravity = readVector3(src, "tool_cog", o.tool.centre_of_gravity, who);  // m, ABB tool0
+  o.tool.inertia = readVector3(src, "tool_inertia", o.tool.inertia, who);                  // kg m^2
+  o.wobj.oframe.position = readVector3(src, "wobj_oframe", o.wobj.oframe.position, who);   // m
+  o.wobj.oframe.orientation = readQuaternion(src, "wobj_oframe_orientation", o.wobj.oframe.orientation, who);
+  readScalar(src, "wobj_ufmec", o.wobj.ufmec);
 }
 
 }  // namespace laam

@@ -248,9 +248,9 @@ void RapidBridgeNodelet::loadParameters(ros::NodeHandle& pnh) {
   laam::readRapidPrintOptions(params, print_options_, "RapidBridge");
   pnh.param<std::string>("scan_trigger_output", scan_options_.scan_trigger_output, "doScanTrigger");
   pnh.param("scan_speed", scan_options_.scan_speed, scan_options_.scan_speed);  // m/s
-  scan_options_.tool.head_offset = laam::rapid_config_detail::vector3(
+  scan_options_.tool.head_offset = laam::readVector3(
       params, "scanner_tool_offset", scan_options_.tool.head_offset, "RapidBridge");  // m, ABB tool0
-  scan_options_.tool.orientation = laam::rapid_config_detail::quaternion(
+  scan_options_.tool.orientation = laam::readQuaternion(
       params, "scanner_tool_orientation", scan_options_.tool.orientation, "RapidBridge");
   // One payload on the flange (head + scanner): the same load in both tooldata.
   scan_options_.tool.mass = print_options_.tool.mass;
