@@ -4,9 +4,9 @@
 
 #include <random>
 
-#include "laam_correction/concave_hull.hpp"
-#include "laam_correction/correction_planner.hpp"
-#include "laam_correction/synthetic_surface.hpp"
+#include "laam_correction/geometry/concave_hull.hpp"
+#include "laam_correction/planner/correction_planner.hpp"
+#include "laam_correction/twin/synthetic_surface.hpp"
 
 using namespace laam;
 

@@ -34,12 +34,12 @@
 #include "laam_correction/HeightMap.h"
 #include "laam_correction/PlanCorrection.h"
 #include "laam_correction/ToolPath.h"
-#include "laam_correction/build_record.hpp"
-#include "laam_correction/build_runner.hpp"
-#include "laam_correction/part_nominal.hpp"
-#include "toolpath_conversions.hpp"
-#include "laam_correction/stl_shapes.hpp"
-#include "laam_correction/stl_slicer.hpp"
+#include "laam_correction/cell/build_record.hpp"
+#include "laam_correction/cell/build_runner.hpp"
+#include "laam_correction/cad/part_nominal.hpp"
+#include "ros_support/toolpath_conversions.hpp"
+#include "laam_correction/cad/stl_shapes.hpp"
+#include "laam_correction/cad/stl_slicer.hpp"
 
 namespace laam_correction {
 

@@ -35,10 +35,10 @@
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
 
-#include "laam_correction/correction_planner.hpp"
-#include "laam_correction/deposition_region.hpp"
-#include "laam_correction/stl_slicer.hpp"
-#include "toolpath_conversions.hpp"
+#include "laam_correction/planner/correction_planner.hpp"
+#include "laam_correction/planner/deposition_region.hpp"
+#include "laam_correction/cad/stl_slicer.hpp"
+#include "ros_support/toolpath_conversions.hpp"
 
 namespace laam_correction {
 

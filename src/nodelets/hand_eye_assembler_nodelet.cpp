@@ -26,7 +26,7 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <sstream>
 
-#include "laam_correction/hand_eye.hpp"
+#include "laam_correction/sensing/hand_eye.hpp"
 
 namespace laam_correction {
 

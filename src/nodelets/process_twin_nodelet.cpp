@@ -26,8 +26,8 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <sstream>
 
-#include "laam_correction/deposition_twin.hpp"
-#include "laam_correction/twin_follower.hpp"
+#include "laam_correction/twin/deposition_twin.hpp"
+#include "laam_correction/twin/twin_follower.hpp"
 
 namespace laam_correction {
 

@@ -30,12 +30,12 @@
 #include "laam_correction/ExecuteProgramAction.h"
 #include "laam_correction/RobotState.h"
 #include "laam_correction/ToolPath.h"
-#include "laam_correction/egm_receiver.hpp"
-#include "laam_correction/program_validator.hpp"
-#include "laam_correction/rapid_print_config.hpp"
-#include "laam_correction/rapid_writer.hpp"
-#include "laam_correction/rws_client.hpp"
-#include "toolpath_conversions.hpp"
+#include "laam_correction/abb/egm_receiver.hpp"
+#include "laam_correction/abb/rapid/program_validator.hpp"
+#include "laam_correction/abb/rapid/rapid_print_config.hpp"
+#include "laam_correction/abb/rapid/rapid_writer.hpp"
+#include "laam_correction/abb/rws_client.hpp"
+#include "ros_support/toolpath_conversions.hpp"
 
 namespace laam_correction {
 namespace {

@@ -21,7 +21,7 @@
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
 
-#include "laam_correction/scanner_model.hpp"
+#include "laam_correction/sensing/scanner_model.hpp"
 
 namespace laam_correction {
 

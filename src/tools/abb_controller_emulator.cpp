@@ -7,7 +7,7 @@
 #include <iostream>
 #include <thread>
 
-#include "abb_emulator/controller_emulator.hpp"
+#include "laam_correction/emulator/controller_emulator.hpp"
 
 namespace po = boost::program_options;
 

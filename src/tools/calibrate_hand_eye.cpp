@@ -17,7 +17,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "laam_correction/hand_eye.hpp"
+#include "laam_correction/sensing/hand_eye.hpp"
 
 namespace po = boost::program_options;
 

@@ -14,12 +14,12 @@
 #include <random>
 #include <sys/stat.h>
 
-#include "laam_correction/build_runner.hpp"
-#include "laam_correction/deposition_twin.hpp"
-#include "laam_correction/plan_json.hpp"
-#include "laam_correction/rapid_print_config.hpp"
-#include "laam_correction/rapid_twin.hpp"
-#include "yaml_param_source.hpp"
+#include "laam_correction/cell/build_runner.hpp"
+#include "laam_correction/twin/deposition_twin.hpp"
+#include "laam_correction/io/plan_json.hpp"
+#include "laam_correction/abb/rapid/rapid_print_config.hpp"
+#include "laam_correction/twin/rapid_twin.hpp"
+#include "laam_correction/io/yaml_param_source.hpp"
 
 namespace po = boost::program_options;
 using namespace laam;

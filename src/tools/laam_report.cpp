@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "laam_correction/build_figures.hpp"
+#include "laam_correction/report/build_figures.hpp"
 
 namespace po = boost::program_options;
 

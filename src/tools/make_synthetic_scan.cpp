@@ -5,9 +5,9 @@
 #include <iostream>
 #include <sstream>
 
-#include "laam_correction/cloud_io.hpp"
-#include "laam_correction/plan_json.hpp"
-#include "laam_correction/synthetic_surface.hpp"
+#include "laam_correction/io/cloud_io.hpp"
+#include "laam_correction/io/plan_json.hpp"
+#include "laam_correction/twin/synthetic_surface.hpp"
 
 namespace po = boost::program_options;
 

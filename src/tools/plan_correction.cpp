@@ -6,12 +6,12 @@
 #include <cstdio>
 #include <iostream>
 
-#include "laam_correction/cloud_io.hpp"
-#include "laam_correction/correction_planner.hpp"
-#include "laam_correction/deposition_region.hpp"
-#include "laam_correction/plan_image.hpp"
-#include "laam_correction/plan_json.hpp"
-#include "laam_correction/polygon_io.hpp"
+#include "laam_correction/io/cloud_io.hpp"
+#include "laam_correction/planner/correction_planner.hpp"
+#include "laam_correction/planner/deposition_region.hpp"
+#include "laam_correction/report/plan_image.hpp"
+#include "laam_correction/io/plan_json.hpp"
+#include "laam_correction/io/polygon_io.hpp"
 
 namespace po = boost::program_options;
 

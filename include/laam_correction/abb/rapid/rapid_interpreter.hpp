@@ -1,0 +1,259 @@
+// A strict parser and a motion interpreter for the subset of ABB RAPID that the cell uses:
+// everything rapid_writer.hpp emits plus the common instructions around it. ROS-free.
+//
+// Parsing (RapidProgram::loadModule) refuses, with line and reason, what an IRC5 refuses
+// to load: syntax errors, non-ASCII text, identifiers longer than 32 characters or reserved,
+// strings longer than 80 characters, declarations after routines, duplicate names, data
+// whose value does not match its type, CONST without a value, triggdata that is not VAR,
+// unknown instructions, wrong argument forms. References to other modules (a routine or
+// a PERS declared elsewhere) are resolved when the program is linked (RapidProgram::link,
+// done at start / reset of the program pointer), as the controller does.
+//
+// Execution (RapidTask): the program runs on a controller clock advanced by step(dt).
+// MoveJ / MoveL / MoveAbsJ / TriggL / TriggJ move along an acceleration-limited speed
+// profile (stop and settle at fine points, no stop at zone points when the next move is
+// known; corners are not rounded), joint angles come from irb4400Inverse, trigger events
+// fire at their path distance (TriggIO) or lead it by the equipment lag (TriggEquip).
+//
+// Units: the API is SI (m, s, rad); RAPID data stay in RAPID units (mm, deg) internally.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <array>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "laam_correction/abb/irb4400_kinematics.hpp"
+
+namespace laam {
+namespace rapid {
+
+// A module (or the program) that cannot be loaded / linked. `line` is 1-based, 0 if the
+// error has no line (e.g. "no main routine").
+class RapidError : public std::runtime_error {
+ public:
+  RapidError(std::string module, int line, const std::string& reason);
+  const std::string& module() const { return module_; }
+  int line() const { return line_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string module_;
+  int line_;
+  std::string reason_;
+};
+
+// A RAPID value: num, bool, string or an aggregate [..] of values.
+struct Value {
+  enum class Kind { Num, Bool, String, Aggregate };
+  Kind kind = Kind::Num;
+  double num = 0.0;
+  bool boolean = false;
+  std::string str;
+  std::vector<Value> items;
+
+  static Value ofNum(double v);
+  static Value ofBool(bool v);
+  static Value ofString(std::string s);
+};
+
+struct Expr;
+using ExprPtr = std::shared_ptr<const Expr>;
+
+struct Expr {
+  enum class Kind { Literal, Name, Aggregate, Unary, Binary, Call };
+  Kind kind = Kind::Literal;
+  Value literal;
+  std::string name;            // Name, Call (function), Unary / Binary operator
+  std::vector<ExprPtr> items;  // Aggregate items, operands, call arguments
+  int line = 0;
+};
+
+// One argument of an instruction: positional (`name` empty), a switch (\Start) or an
+// optional argument with a value (\WObj:=wobj).
+struct Argument {
+  std::string name;
+  ExprPtr value;  // null for a switch
+  int line = 0;
+};
+
+struct Statement {
+  enum class Kind { Call, Assign, If, For, While, Return };
+  Kind kind = Kind::Call;
+  std::string name;  // instruction, procedure, or assigned variable
+  std::vector<Argument> args;
+  ExprPtr condition;                          // If / While; For: from; Assign: value
+  ExprPtr to, step;                           // For
+  std::string loop_var;                       // For
+  std::vector<Statement> body, else_body;     // If / For / While
+  std::vector<std::pair<ExprPtr, std::vector<Statement>>> elseifs;
+  int line = 0;
+};
+
+struct DataDecl {
+  enum class Storage { Const, Var, Pers };
+  Storage storage = Storage::Var;
+  bool local = false;
+  std::string type, name;
+  ExprPtr init;  // may be null for VAR
+  int line = 0;
+};
+
+struct Routine {
+  bool local = false;
+  std::string name;
+  std::vector<Statement> body;
+  int line = 0;
+  int end_line = 0;
+};
+
+struct Module {
+  std::string name;
+  std::vector<std::string> attributes;  // SYSMODULE, NOSTEPIN, ...
+  std::vector<DataDecl> data;
+  std::vector<Routine> routines;
+};
+
+// Parse one module; throws RapidError(line, reason). `file_name` (may be empty) only
+// labels errors.
+Module parseModule(const std::string& text, const std::string& file_name = "");
+
+// The modules loaded in a task (T_ROB1).
+class RapidProgram {
+ public:
+  // `signals`: the digital outputs of the I/O system (instructions naming others are refused).
+  explicit RapidProgram(std::vector<std::string> signals = {});
+  const std::vector<std::string>& signals() const { return signals_; }
+  // Parse and add a module. A module of the same name is replaced only if `replace`.
+  // Returns the module name. Throws RapidError.
+  std::string loadModule(const std::string& text, const std::string& file_name, bool replace);
+  // Throws RapidError if not loaded.
+  void unloadModule(const std::string& name);
+  std::vector<std::string> moduleNames() const;
+  const std::vector<Module>& modules() const { return modules_; }
+  // Resolve every reference across modules and type-check every instruction; needs a
+  // global PROC main. Throws RapidError naming the module and line.
+  void link() const;
+
+ private:
+  void check(std::size_t module_index, bool require_resolved) const;
+  std::vector<std::string> signals_;
+  std::vector<Module> modules_;
+};
+
+// Controller / cell model used by the interpreter.
+struct MotionConfig {
+  double tcp_acceleration = 1.0;       // m/s^2, path acceleration of MoveL / TriggL
+  double joint_ramp_time = 0.15;       // s, acceleration time of MoveJ / MoveAbsJ profiles
+  double settle_time = 0.02;           // s, standstill settling at a fine point
+  std::array<double, 6> joint_speed_limits = {2.617994, 2.094395, 2.094395,
+                                              3.926991, 4.363323, 5.759587};  // rad/s (URDF)
+  std::array<double, 2> positioner_speed_limits = {2.617994, 3.141593};          // rad/s
+  Irb4400Joints initial_joints = {0.0, 0.0, 0.0, 0.0, 0.5235988, 0.0};          // rad
+};
+
+// A change of a digital output.
+struct IoEvent {
+  double time = 0.0;  // s, controller clock
+  std::string signal;
+  int value = 0;
+  Eigen::Vector3d tcp_in_wobj = Eigen::Vector3d::Zero();  // m, active TCP in the active work object
+};
+
+// Executes a linked program. Not thread-safe: the caller serialises calls.
+class RapidTask {
+ public:
+  enum class State { Stopped, Running };
+
+  RapidTask(MotionConfig config, std::vector<std::string> signals);
+  ~RapidTask();
+  RapidTask(const RapidTask&) = delete;
+  RapidTask& operator=(const RapidTask&) = delete;
+
+  // Program pointer to main: links `program` (throws RapidError) and snapshots it.
+  // Clears the motion queue (the robot stays where it is) and re-initialises VAR data.
+  void resetProgramPointer(const RapidProgram& program);
+  bool hasProgramPointer() const { return frames_ready_; }
+  // Drop the program pointer and pending motion (e.g. after a module was unloaded).
+  void clearProgramPointer();
+  // Start / continue from the program pointer. Throws std::logic_error without one.
+  void start();
+  // Ramp the motion down on the path, then stop (continuable with start()).
+  void stop();
+  // Immediate stop (emergency stop): no ramp, motion and program stopped, program pointer kept.
+  void emergencyStop();
+  // Advance the controller clock by dt seconds.
+  void step(double dt);
+
+  State state() const { return state_; }
+  bool stopping() const { return stop_requested_; }
+  double time() const { return time_; }
+  const Irb4400Joints& joints() const { return joints_; }
+  const std::array<double, 2>& positionerJoints() const { return positioner_; }  // rad
+  // Active TCP pose in world (m) and in the active work object.
+  Eigen::Isometry3d tcpInWorld() const;
+  Eigen::Isometry3d tcpInWobj() const;
+  // URDF tool0 pose in base_link.
+  Eigen::Isometry3d flangePose() const { return irb4400Forward(joints_); }
+
+  int output(const std::string& signal) const;              // -1 if unknown
+  bool setOutput(const std::string& signal, int value);     // false if unknown
+  const std::map<std::string, int>& outputs() const { return outputs_; }
+
+  // Program pointer: module, routine, line of the current statement ("" if none).
+  std::string pointerModule() const;
+  std::string pointerRoutine() const;
+  int pointerLine() const;
+
+  // Called on every output change and on an execution error (program stops).
+  std::function<void(const IoEvent&)> on_io;
+  std::function<void(int line, const std::string& module, const std::string& reason)> on_error;
+  std::function<void()> on_program_end;
+
+ private:
+  struct Frame;
+  struct Scope;
+  struct Motion;
+  struct Trigger;
+
+  void fail(int line, const std::string& reason);
+  void setOutputEvent(const std::string& signal, int value);
+  bool prefetch();  // run the interpreter ahead; false when blocked on nothing to do
+  bool executeStatement(const Statement& s);
+  Value eval(const Expr& e);
+  Value* lookup(const std::string& name);
+  void queueMove(const Statement& s);
+  void advanceMotion(double dt);
+  Eigen::Isometry3d wobjFrame(const Value& wobj, const std::array<double, 2>& pos) const;
+
+  MotionConfig config_;
+  std::vector<std::string> signal_names_;
+  std::map<std::string, int> outputs_;
+  std::vector<Module> modules_;
+  std::vector<std::map<std::string, Value>> module_data_;  // per module: all its data
+  std::vector<Frame> frames_;
+  bool frames_ready_ = false;
+  std::deque<std::shared_ptr<Motion>> queue_;
+  State state_ = State::Stopped;
+  bool stop_requested_ = false;
+  bool program_done_ = false;
+  double time_ = 0.0;
+  double acc_factor_ = 1.0;      // AccSet Acc / 100
+  double vel_override_ = 1.0;    // VelSet Override / 100
+  double vel_max_ = 1e9;         // VelSet Max, m/s
+  Irb4400Joints joints_{};
+  std::array<double, 2> positioner_{0.0, 0.0};
+  Eigen::Isometry3d active_tool_ = Eigen::Isometry3d::Identity();  // TCP in RAPID tool0, m
+  Eigen::Isometry3d active_wobj_ = Eigen::Isometry3d::Identity();  // wobj frame in world at the current positioner angles
+  std::optional<Value> active_wobj_value_;
+  Value loop_value_;  // value of a FOR variable handed out by lookup()
+};
+
+}  // namespace rapid
+}  // namespace laam

@@ -1,0 +1,62 @@
+// One folder per build, written as the build goes so that a crash loses nothing already done
+// (issue 5 §3). Every file is written atomically (temporary name, then rename). Layout and
+// fields: docs/file_formats.md ("Build folder"); metres, seconds, m^3, workpiece frame.
+//
+//   <root>/<YYYYmmdd-HHMMSS>_<label>/build.json, part.stl
+//   <root>/.../cycle_NN/scan_<what>.pcd, report.json, plan.json, rapid/<module>.mod
+//   <root>/.../summary.json                     (at the end, also after a cancel or a fault)
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "laam_correction/cell/build_runner.hpp"
+
+namespace laam {
+
+struct BuildInfo {
+  std::string label = "build";    // folder suffix, [A-Za-z0-9_-] (others become '_')
+  std::string part_file;          // the goal's part file (empty: the default block)
+  double layer_height = 0.0;      // m
+  double cycle_height = 0.0;      // m
+  double total_height = 0.0;      // m
+  bool correction = true;
+  unsigned seed = 0;
+  nlohmann::json strategy = nlohmann::json::object();  // build strategy parameters (build.json)
+};
+
+// Report of one finished cycle as written to cycle_NN/report.json and summary.json.
+nlohmann::json cycleToJson(const CycleRecord& rec, double nominal_top, std::optional<double> volume_error);
+
+class BuildRecord {
+ public:
+  // Creates a new, unique folder under root (created if missing) and writes build.json.
+  // Throws std::runtime_error with the reason (root not writable, ...).
+  BuildRecord(const std::string& root, const BuildInfo& info, const std::string& timestamp);
+
+  const std::string& dir() const { return dir_; }
+  // cycle_NN (created on first use).
+  std::string cycleDir(int cycle);
+  // Writes <cycle dir>/<name> (name may contain one sub-folder, e.g. "rapid/LAAM_PRINT.mod").
+  void writeCycleFile(int cycle, const std::string& name, const std::string& contents);
+  // Binary PCD with fields x y z (float32, m).
+  void writeScan(int cycle, const std::string& what, const Cloud& cloud);
+  // cycle_NN/scan_<what>.json: the assembler's sidecar of that scan (poses, counters, times).
+  void writeScanSidecar(int cycle, const std::string& what, const std::string& json_text);
+  void writeCycle(const CycleRecord& rec, double nominal_top, std::optional<double> volume_error);
+  // summary.json: the cycles written so far, totals and the outcome.
+  void writeSummary(bool success, const std::string& message, const BuildOutcome& outcome, double target_height,
+                    std::optional<double> volume_error, const nlohmann::json& section);
+  void writeFile(const std::string& relative, const std::string& contents);
+
+ private:
+  std::string dir_;
+  std::vector<nlohmann::json> cycles_;
+};
+
+// "after deposition" -> "after_deposition": a file-name-safe form of a short phrase.
+std::string fileSafe(const std::string& text);
+
+}  // namespace laam

@@ -1,0 +1,115 @@
+// ABB IRC5 controller emulator: RWS 1.0 over HTTP (cpp-httplib) and EGM over UDP (protobuf),
+// executing RAPID with laam::rapid::RapidTask. ROS-free. See docs/controller_emulator.md.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "laam_correction/abb/rapid/rapid_interpreter.hpp"
+
+namespace httplib {
+class Server;
+struct Request;
+struct Response;
+}  // namespace httplib
+
+namespace laam {
+namespace emu {
+
+struct EmulatorOptions {
+  std::string bind_address = "127.0.0.1";  // loopback only unless told otherwise
+  int port = 80;                           // 0: ephemeral (see ControllerEmulator::port())
+  std::string user = "Default User";
+  std::string password = "robotics";
+  std::string task = "T_ROB1";
+  // EGM position stream (EgmRobot) to this UDP address; port 0 disables it.
+  std::string egm_host = "127.0.0.1";
+  int egm_port = 6510;
+  double egm_rate = 250.0;       // Hz of controller time
+  double time_scale = 1.0;       // controller seconds per real second
+  // Faults for the bridge's tests.
+  bool refuse_upload = false;          // PUT /fileservice answers 403
+  double drop_connection_after = -1;   // s of controller time: HTTP server and EGM go silent
+  double estop_at = -1;                // s of controller time: emergency stop
+  bool motors_on = true;               // start in motors-on (AUTO), as after the operator's motors-on
+  std::vector<std::string> signals = {"doLaserOn", "doScanTrigger", "doPowderOn", "doGasOn"};
+  std::string signal_device = "Local/DRV_1";  // network/device shown in signal paths
+  rapid::MotionConfig motion;
+};
+
+struct ElogMessage {
+  int sequence = 0;
+  int msgtype = 1;  // 1 information, 2 warning, 3 error
+  int code = 0;
+  std::string title, description, timestamp;
+};
+
+class ControllerEmulator {
+ public:
+  explicit ControllerEmulator(EmulatorOptions options);
+  ~ControllerEmulator();
+  ControllerEmulator(const ControllerEmulator&) = delete;
+  ControllerEmulator& operator=(const ControllerEmulator&) = delete;
+
+  // Binds the HTTP port, starts the server and the controller clock; returns the bound port.
+  // Throws std::runtime_error if the port cannot be bound.
+  int start();
+  void stop();  // idempotent
+  int port() const { return port_; }
+  bool connectionDropped() const { return dropped_; }
+
+  // Controller clock: seconds since start() (controller time).
+  double controllerTime() const;
+  std::vector<ElogMessage> eventLog() const;
+  int output(const std::string& signal) const;
+  // Every digital-output change since start() (program, RWS or fault), oldest first.
+  std::vector<rapid::IoEvent> ioEvents() const;
+
+ private:
+  struct Session {
+    std::string id, abbcx;
+  };
+
+  void clockLoop();
+  void tick();  // one 4 ms controller step, under mutex_
+  void sendEgm();
+  void log(int msgtype, int code, const std::string& title, const std::string& description);
+  void handle(const httplib::Request& req, httplib::Response& res, const std::string& method);
+  const Session* authenticate(const httplib::Request& req, httplib::Response& res);
+  std::string timestamp() const;
+
+  EmulatorOptions options_;
+  std::unique_ptr<httplib::Server> server_;
+  std::thread server_thread_, clock_thread_;
+  std::atomic<bool> running_{false};
+  std::atomic<bool> dropped_{false};
+  int port_ = 0;
+  int egm_socket_ = -1;
+
+  mutable std::mutex mutex_;
+  rapid::RapidProgram program_;
+  rapid::RapidTask task_;
+  std::map<std::string, std::string> files_;  // $HOME/<name> -> content
+  std::map<std::string, Session> sessions_;   // by -http-session- id
+  std::vector<std::string> nonces_;
+  std::string mastership_owner_;              // session id, "" = free
+  std::vector<ElogMessage> elog_;
+  std::vector<rapid::IoEvent> io_events_;
+  int elog_seq_ = 0;
+  std::string ctrlstate_;                     // motoron | motoroff | emergencystop
+  bool program_ended_ = false;
+  double time_ = 0.0;                         // controller seconds
+  double next_egm_ = 0.0;
+  double epoch_ = 0.0;                        // wall clock at start, s since 1970
+  std::uint32_t egm_seq_ = 0;
+  std::uint64_t rng_state_ = 0;
+};
+
+}  // namespace emu
+}  // namespace laam

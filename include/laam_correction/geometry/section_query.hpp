@@ -1,0 +1,30 @@
+// Point queries against a theoretical cross-section (polygons with holes), shared by the
+// planner's statistics and the build runner's measurements. Metres.
+#pragma once
+
+#include <vector>
+
+#include "laam_correction/geometry/geometry_types.hpp"
+
+namespace laam {
+
+class SectionQuery {
+ public:
+  explicit SectionQuery(const std::vector<PolygonWithHoles>& section);
+  explicit SectionQuery(const PolygonWithHoles& section) : SectionQuery(std::vector<PolygonWithHoles>{section}) {}
+
+  // Inside an outer ring or on its boundary, and not strictly inside one of its holes: a
+  // measured point on the rim of the part belongs to it. CGAL's exact predicates on doubles.
+  bool contains(double x, double y) const;
+  // Distance to the nearest edge of any ring, m.
+  double boundaryDistance(double x, double y) const;
+
+ private:
+  struct Poly {
+    std::vector<Point2> outer;
+    std::vector<std::vector<Point2>> holes;
+  };
+  std::vector<Poly> polys_;
+};
+
+}  // namespace laam

@@ -1,0 +1,17 @@
+// The plan as JSON (units stated inside the document: metres, m/s, seconds, m^2, m^3).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "laam_correction/planner/correction_planner.hpp"
+
+namespace laam {
+
+nlohmann::json planToJson(const CorrectionPlan& plan, const PlannerParams& params,
+                          const PolygonWithHoles& cross_section);
+
+// Writes atomically (temporary file, then rename) so that a failure never leaves a partial file.
+void writeFileAtomically(const std::string& path, const std::string& contents);
+
+}  // namespace laam

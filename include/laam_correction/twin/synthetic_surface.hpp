@@ -1,0 +1,31 @@
+// Synthetic scanned surfaces for examples, tests and benchmarks: a rectangular part top with
+// a saddle (raised corners and edges, as the paper's uncorrected block), Gaussian bulges and
+// measurement noise. Metres, workpiece frame.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "laam_correction/geometry/cloud_filter.hpp"
+
+namespace laam {
+
+struct Bump {
+  double x = 0, y = 0;    // m, centre
+  double height = 0;      // m, positive: bulge, negative: dent
+  double sigma = 0.002;   // m, Gaussian radius
+};
+
+struct SyntheticSurfaceParams {
+  double size_x = 0.030, size_y = 0.030;  // m, part top
+  double base_z = 0.0;                    // m, nominal surface height
+  double saddle = 0.0;                    // m, corner rise of z = saddle * (u^2 + v^2)/2, u,v in [-1,1]
+  std::vector<Bump> bumps;
+  double noise_sigma = 0.000004;          // m, sensor noise (4 um reference resolution)
+  int points_x = 300, points_y = 300;     // grid of samples (jittered)
+  std::uint32_t seed = 1;
+};
+
+Cloud::Ptr syntheticSurface(const SyntheticSurfaceParams& params);
+
+}  // namespace laam

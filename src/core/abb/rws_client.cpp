@@ -1,0 +1,361 @@
+// RWS 1.0 client on libcurl; see include/laam_correction/abb/rws_client.hpp.
+#include "laam_correction/abb/rws_client.hpp"
+
+#include <curl/curl.h>
+
+#include <algorithm>
+#include <cctype>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
+namespace laam {
+namespace {
+
+// curl_global_init is not thread-safe: do it once, before the first handle.
+struct CurlGlobal {
+  CurlGlobal() { curl_global_init(CURL_GLOBAL_DEFAULT); }
+  ~CurlGlobal() { curl_global_cleanup(); }
+};
+void ensureCurlGlobal() { static CurlGlobal global; }
+
+size_t appendToString(char* data, size_t size, size_t count, void* user) {
+  static_cast<std::string*>(user)->append(data, size * count);
+  return size * count;
+}
+
+std::string trim(const std::string& s) {
+  auto begin = std::find_if_not(s.begin(), s.end(), [](unsigned char c) { return std::isspace(c); });
+  auto end = std::find_if_not(s.rbegin(), s.rend(), [](unsigned char c) { return std::isspace(c); }).base();
+  return begin < end ? std::string(begin, end) : std::string();
+}
+
+// Names go into URLs and form bodies unescaped (ABB's examples do the same), so only allow the
+// characters RAPID names, file names and signal paths (network/device/signal) use.
+void checkName(const std::string& what, const std::string& name, bool allow_slash) {
+  if (name.empty()) throw std::invalid_argument("RWS: empty " + what);
+  for (unsigned char c : name) {
+    const bool ok = std::isalnum(c) || c == '_' || c == '.' || c == '-' || (allow_slash && c == '/');
+    if (!ok) throw std::invalid_argument("RWS: " + what + " '" + name + "' contains '" +
+                                         std::string(1, static_cast<char>(c)) + "'");
+  }
+}
+
+std::string jsonValueText(const nlohmann::json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_null()) return {};
+  return v.dump();
+}
+
+std::string withJson(const std::string& resource) {
+  return resource + (resource.find('?') == std::string::npos ? "?json=1" : "&json=1");
+}
+
+}  // namespace
+
+RwsError::RwsError(const std::string& method, const std::string& resource, long http_status,
+                   const std::string& detail)
+    : std::runtime_error("RWS " + method + " " + resource + " failed: " +
+                         (http_status == 0 ? std::string("no HTTP reply")
+                                           : "HTTP " + std::to_string(http_status)) +
+                         (detail.empty() ? std::string() : " (" + detail + ")")),
+      http_status_(http_status),
+      detail_(detail) {}
+
+RwsClient::RwsClient(RwsOptions options) : options_(std::move(options)) {
+  if (options_.host.empty()) throw std::invalid_argument("RWS: empty host");
+  if (options_.port <= 0 || options_.port > 65535)
+    throw std::invalid_argument("RWS: port " + std::to_string(options_.port) + " out of 1..65535");
+  if (!(options_.connect_timeout > 0.0) || !(options_.request_timeout > 0.0))
+    throw std::invalid_argument("RWS: timeouts must be > 0 s");
+  checkName("task", options_.task, false);
+  if (!options_.mastership_domain.empty()) checkName("mastership domain", options_.mastership_domain, false);
+  ensureCurlGlobal();
+  CURL* curl = curl_easy_init();
+  if (!curl) throw std::runtime_error("RWS: curl_easy_init failed");
+  curl_ = curl;
+  configure();
+}
+
+void RwsClient::configure() {
+  CURL* curl = static_cast<CURL*>(curl_);
+  // "" switches the cookie engine on without a file: -http-session- and ABBCX live in memory.
+  curl_easy_setopt(curl, CURLOPT_COOKIEFILE, "");
+  curl_easy_setopt(curl, CURLOPT_HTTPAUTH, static_cast<long>(CURLAUTH_DIGEST));
+  curl_easy_setopt(curl, CURLOPT_USERNAME, options_.user.c_str());
+  curl_easy_setopt(curl, CURLOPT_PASSWORD, options_.password.c_str());
+  curl_easy_setopt(curl, CURLOPT_NOSIGNAL, 1L);  // timeouts without SIGALRM (threads)
+  curl_easy_setopt(curl, CURLOPT_CONNECTTIMEOUT_MS,
+                   static_cast<long>(options_.connect_timeout * 1000.0));
+  curl_easy_setopt(curl, CURLOPT_TIMEOUT_MS, static_cast<long>(options_.request_timeout * 1000.0));
+  curl_easy_setopt(curl, CURLOPT_WRITEFUNCTION, appendToString);
+  curl_easy_setopt(curl, CURLOPT_TCP_KEEPALIVE, 1L);
+}
+
+RwsClient::~RwsClient() {
+  try {
+    logout();
+  } catch (...) {
+    // The controller may be gone; the session then times out on its side.
+  }
+  curl_easy_cleanup(static_cast<CURL*>(curl_));
+}
+
+RwsResponse RwsClient::request(const std::string& method, const std::string& resource,
+                               const std::string& form_body, const std::vector<long>& accepted) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  try {
+    return perform(method, resource, form_body, accepted);
+  } catch (const RwsError& e) {
+    if (e.httpStatus() != 401) throw;
+  }
+  // 401 although authenticated before: the controller restarted or dropped the session, and
+  // libcurl would keep answering the new challenge with the old nonce. Start a fresh session.
+  CURL* curl = static_cast<CURL*>(curl_);
+  curl_easy_setopt(curl, CURLOPT_COOKIELIST, "ALL");
+  curl_easy_reset(curl);
+  configure();
+  return perform(method, resource, form_body, accepted);
+}
+
+RwsResponse RwsClient::perform(const std::string& method, const std::string& resource,
+                               const std::string& form_body, const std::vector<long>& accepted) {
+  CURL* curl = static_cast<CURL*>(curl_);
+  const std::string url = "http://" + options_.host + ":" + std::to_string(options_.port) + resource;
+  RwsResponse response;
+  char error[CURL_ERROR_SIZE] = {0};
+  curl_easy_setopt(curl, CURLOPT_URL, url.c_str());
+  curl_easy_setopt(curl, CURLOPT_ERRORBUFFER, error);
+  curl_easy_setopt(curl, CURLOPT_WRITEDATA, &response.body);
+  struct curl_slist* headers = nullptr;
+  // Reset the method state left by the previous request.
+  curl_easy_setopt(curl, CURLOPT_CUSTOMREQUEST, nullptr);
+  curl_easy_setopt(curl, CURLOPT_NOBODY, 0L);
+  curl_easy_setopt(curl, CURLOPT_HTTPGET, 1L);
+  if (method == "POST" || method == "PUT") {
+    // POSTFIELDS (copied) rather than a read callback: libcurl can resend it after the 401 of
+    // the digest handshake without a rewind callback.
+    curl_easy_setopt(curl, CURLOPT_POSTFIELDSIZE_LARGE, static_cast<curl_off_t>(form_body.size()));
+    curl_easy_setopt(curl, CURLOPT_COPYPOSTFIELDS, form_body.c_str());
+    if (method == "PUT") {
+      curl_easy_setopt(curl, CURLOPT_CUSTOMREQUEST, "PUT");
+      headers = curl_slist_append(headers, "Content-Type: text/plain");
+    } else {
+      headers = curl_slist_append(headers, "Content-Type: application/x-www-form-urlencoded");
+    }
+  } else if (method == "DELETE") {
+    curl_easy_setopt(curl, CURLOPT_CUSTOMREQUEST, "DELETE");
+  } else if (method != "GET") {
+    throw std::invalid_argument("RWS: unsupported method " + method);
+  }
+  curl_easy_setopt(curl, CURLOPT_HTTPHEADER, headers);
+  const CURLcode code = curl_easy_perform(curl);
+  curl_easy_setopt(curl, CURLOPT_HTTPHEADER, nullptr);
+  curl_slist_free_all(headers);
+  curl_easy_setopt(curl, CURLOPT_ERRORBUFFER, nullptr);
+  if (code != CURLE_OK) {
+    throw RwsError(method, resource, 0, error[0] ? std::string(error) : curl_easy_strerror(code));
+  }
+  curl_easy_getinfo(curl, CURLINFO_RESPONSE_CODE, &response.status);
+  char* content_type = nullptr;
+  curl_easy_getinfo(curl, CURLINFO_CONTENT_TYPE, &content_type);
+  if (content_type) response.content_type = content_type;
+  if (std::find(accepted.begin(), accepted.end(), response.status) == accepted.end()) {
+    throw RwsError(method, resource, response.status, errorText(response.body));
+  }
+  return response;
+}
+
+std::string RwsClient::replyField(const std::string& body, const std::string& name,
+                                  std::size_t index) {
+  const auto json = nlohmann::json::parse(body, nullptr, /*allow_exceptions=*/false);
+  if (!json.is_discarded()) {
+    const auto embedded = json.find("_embedded");
+    if (embedded == json.end()) return {};
+    const auto state = embedded->find("_state");
+    if (state == embedded->end() || !state->is_array()) return {};
+    std::size_t seen = 0;
+    for (const auto& item : *state) {
+      const auto it = item.find(name);
+      if (it == item.end()) continue;
+      if (seen++ == index) return trim(jsonValueText(*it));
+    }
+    return {};
+  }
+  // XHTML: <span class="name">value</span> (also li/div); the value has no markup inside.
+  const std::regex pattern("class=\"" + name + "\"[^>]*>([^<]*)<");
+  std::size_t seen = 0;
+  for (auto it = std::sregex_iterator(body.begin(), body.end(), pattern); it != std::sregex_iterator();
+       ++it) {
+    if (seen++ == index) return trim((*it)[1].str());
+  }
+  return {};
+}
+
+std::string RwsClient::errorText(const std::string& body) {
+  const auto json = nlohmann::json::parse(body, nullptr, false);
+  if (!json.is_discarded() && json.is_object()) {
+    const auto status = json.find("status");
+    if (status != json.end() && status->is_object()) {
+      std::string text;
+      if (status->contains("msg")) text = jsonValueText((*status)["msg"]);
+      if (status->contains("code")) text += (text.empty() ? "" : ", ") + std::string("code ") +
+                                            jsonValueText((*status)["code"]);
+      if (!text.empty()) return text;
+    }
+  }
+  std::smatch match;
+  static const std::regex msg("class=\"msg\"[^>]*>([^<]*)<");
+  static const std::regex code("class=\"code\"[^>]*>([^<]*)<");
+  if (std::regex_search(body, match, msg)) {
+    std::string text = trim(match[1].str());
+    std::smatch code_match;
+    if (std::regex_search(body, code_match, code)) text += ", code " + trim(code_match[1].str());
+    return text;
+  }
+  std::string text = trim(body);
+  if (text.size() > 200) text = text.substr(0, 200) + "...";
+  return text;
+}
+
+std::string RwsClient::readField(const std::string& resource, const std::string& field) {
+  const RwsResponse response = request("GET", withJson(resource));
+  std::string value = replyField(response.body, field);
+  if (value.empty()) {
+    throw RwsError("GET", resource, response.status, "reply has no '" + field + "' field");
+  }
+  return value;
+}
+
+void RwsClient::uploadFile(const std::string& name, const std::string& content) {
+  checkName("file name", name, false);
+  request("PUT", "/fileservice/$HOME/" + name, content, {200, 201, 204});
+}
+
+void RwsClient::deleteFile(const std::string& name) {
+  checkName("file name", name, false);
+  request("DELETE", "/fileservice/$HOME/" + name, {}, {200, 204});
+}
+
+void RwsClient::mastership(const std::string& action) {
+  if (!options_.mastership_domain.empty() && !mastership_all_domains_) {
+    try {
+      request("POST", "/rw/mastership/" + options_.mastership_domain + "?action=" + action, {},
+              {200, 204});
+      return;
+    } catch (const RwsError& e) {
+      if (e.httpStatus() != 404) throw;
+      mastership_all_domains_ = true;  // controller without per-domain resources
+    }
+  }
+  request("POST", "/rw/mastership?action=" + action, {}, {200, 204});
+}
+
+void RwsClient::requestMastership() { mastership("request"); }
+
+void RwsClient::releaseMastership() { mastership("release"); }
+
+void RwsClient::loadModule(const std::string& file_name, bool replace) {
+  checkName("file name", file_name, false);
+  request("POST", "/rw/rapid/tasks/" + options_.task + "?action=loadmod",
+          "modulepath=$HOME/" + file_name + "&replace=" + (replace ? "true" : "false"), {200, 204});
+}
+
+void RwsClient::unloadModule(const std::string& module_name) {
+  checkName("module name", module_name, false);
+  request("POST", "/rw/rapid/tasks/" + options_.task + "?action=unloadmod", "module=" + module_name,
+          {200, 204});
+}
+
+void RwsClient::resetProgramPointer() {
+  request("POST", "/rw/rapid/execution?action=resetpp", {}, {200, 204});
+}
+
+void RwsClient::start() {
+  request("POST", "/rw/rapid/execution?action=start",
+          "regain=continue&execmode=continue&cycle=once&condition=none&stopatbp=disabled"
+          "&alltaskbytsp=false",
+          {200, 204});
+}
+
+void RwsClient::stop() {
+  request("POST", "/rw/rapid/execution?action=stop", "stopmode=stop&usetsp=normal", {200, 204});
+}
+
+std::string RwsClient::executionState() { return readField("/rw/rapid/execution", "ctrlexecstate"); }
+
+bool RwsClient::digitalSignal(const std::string& signal) {
+  checkName("signal", signal, true);
+  const std::string value = readField("/rw/iosystem/signals/" + signal, "lvalue");
+  if (value == "1") return true;
+  if (value == "0") return false;
+  throw RwsError("GET", "/rw/iosystem/signals/" + signal, 200,
+                 "lvalue '" + value + "' is not a digital value");
+}
+
+void RwsClient::setDigitalSignal(const std::string& signal, bool value) {
+  checkName("signal", signal, true);
+  request("POST", "/rw/iosystem/signals/" + signal + "?action=set",
+          std::string("lvalue=") + (value ? "1" : "0"), {200, 204});
+}
+
+std::string RwsClient::controllerState() { return readField("/rw/panel/ctrlstate", "ctrlstate"); }
+
+std::string RwsClient::operationMode() { return readField("/rw/panel/opmode", "opmode"); }
+
+std::vector<RwsElogMessage> RwsClient::eventLog(int domain) {
+  const std::string resource = "/rw/elog/" + std::to_string(domain) + "?lang=en";
+  const RwsResponse response = request("GET", withJson(resource));
+  std::vector<RwsElogMessage> messages;
+  const auto json = nlohmann::json::parse(response.body, nullptr, false);
+  auto field = [](const nlohmann::json& item, const char* key) {
+    const auto it = item.find(key);
+    return it == item.end() ? std::string() : trim(jsonValueText(*it));
+  };
+  auto sequenceOf = [](const std::string& title) {
+    // _title / href is "/rw/elog/<domain>/<seqnum>"
+    const auto slash = title.find_last_of('/');
+    const std::string tail = slash == std::string::npos ? title : title.substr(slash + 1);
+    try {
+      return std::stoi(tail);
+    } catch (...) {
+      return 0;
+    }
+  };
+  if (!json.is_discarded()) {
+    const auto embedded = json.find("_embedded");
+    if (embedded != json.end() && embedded->contains("_state") && (*embedded)["_state"].is_array()) {
+      for (const auto& item : (*embedded)["_state"]) {
+        if (field(item, "_type") != "elog-message-li") continue;
+        RwsElogMessage m;
+        m.sequence = sequenceOf(field(item, "_title"));
+        m.msgtype = field(item, "msgtype");
+        m.code = field(item, "code");
+        m.timestamp = field(item, "tstamp");
+        m.title = field(item, "title");
+        m.description = field(item, "desc");
+        messages.push_back(m);
+      }
+    }
+    return messages;
+  }
+  // XHTML: <li class="elog-message-li" title="/rw/elog/0/12"> with spans inside.
+  static const std::regex item_re("<li class=\"elog-message-li\" title=\"([^\"]*)\">([\\s\\S]*?)</li>");
+  for (auto it = std::sregex_iterator(response.body.begin(), response.body.end(), item_re);
+       it != std::sregex_iterator(); ++it) {
+    const std::string inner = (*it)[2].str();
+    RwsElogMessage m;
+    m.sequence = sequenceOf((*it)[1].str());
+    m.msgtype = replyField(inner, "msgtype");
+    m.code = replyField(inner, "code");
+    m.timestamp = replyField(inner, "tstamp");
+    m.title = replyField(inner, "title");
+    m.description = replyField(inner, "desc");
+    messages.push_back(m);
+  }
+  return messages;
+}
+
+void RwsClient::logout() { request("GET", "/logout", {}, {200, 204}); }
+
+}  // namespace laam

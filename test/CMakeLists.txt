@@ -1,0 +1,123 @@
+# Tests: unit/<domain>/ (gtests of the ROS-free core, no ROS master), integration/ (rostests:
+# nodelets in a manager, the emulator process, RViz), support/ (fakes, helpers, the gtest main),
+# fixtures/ (inputs and golden files).
+find_package(rostest REQUIRED)
+
+set(LAAM_TEST_DEFS
+  LAAM_TEST_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+  LAAM_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+  LAAM_URDF_PATH="${PROJECT_SOURCE_DIR}/urdf/laam_cell.urdf"
+  LAAM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+  LAAM_LAUNCH_DIR="${PROJECT_SOURCE_DIR}/launch"
+  LAAM_PLAN_CORRECTION_EXE="${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/plan_correction"
+  LAAM_REPORT_EXE="${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/laam_report"
+  LAAM_CALIBRATE_HAND_EYE_EXE="${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/calibrate_hand_eye")
+set(LAAM_TEST_SUPPORT ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
+# A gtest with our main, the support folder and the fixture paths; links what follows LIBS.
+function(laam_add_gtest name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  catkin_add_gtest(${name} ${T_SOURCES} support/gtest_main.cpp)
+  target_include_directories(${name} PRIVATE ${LAAM_TEST_SUPPORT})
+  target_compile_definitions(${name} PRIVATE ${LAAM_TEST_DEFS})
+  target_link_libraries(${name} ${T_LIBS})
+endfunction()
+
+# A rostest whose test node is a gtest: nodelets, generated headers and ROS.
+function(laam_add_rostest_gtest name launch)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;DEPENDS" ${ARGN})
+  add_rostest_gtest(${name} ${launch} ${T_SOURCES})
+  target_include_directories(${name} PRIVATE ${LAAM_TEST_SUPPORT} ${PROJECT_SOURCE_DIR}/src
+    ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+  target_compile_definitions(${name} PRIVATE ${LAAM_TEST_DEFS})
+  target_link_libraries(${name} ${T_LIBS} ${catkin_LIBRARIES})
+  add_dependencies(${name} laam_nodelets ${PROJECT_NAME}_generate_messages_cpp
+    ${PROJECT_NAME}_gencfg ${T_DEPENDS})
+endfunction()
+
+# ---------------------------------------------------------------------------
+# Unit tests of the core, by domain
+# ---------------------------------------------------------------------------
+laam_add_gtest(test_core LIBS laam_core SOURCES
+  unit/geometry/test_geometry_types.cpp
+  unit/geometry/test_cloud_filter.cpp
+  unit/geometry/test_dbscan.cpp
+  unit/geometry/test_concave_hull.cpp
+  unit/planner/test_reference_slice.cpp
+  unit/planner/test_deposition_region.cpp
+  unit/planner/test_zigzag.cpp
+  unit/planner/test_line_segmentation.cpp
+  unit/planner/test_toolpath_assembly.cpp
+  unit/planner/test_correction_planner.cpp
+  unit/cell/test_build_cycle.cpp
+  unit/cell/test_build_runner.cpp
+  unit/io/test_io.cpp
+  unit/abb/rapid/test_rapid_writer.cpp)
+laam_add_gtest(test_real_scan SOURCES unit/planner/test_real_scan.cpp LIBS laam_core)
+laam_add_gtest(test_plan_correction_cli SOURCES unit/planner/test_plan_correction_cli.cpp LIBS laam_core)
+add_dependencies(test_plan_correction_cli plan_correction)
+
+laam_add_gtest(test_stl_slicer SOURCES unit/cad/test_stl_slicer.cpp LIBS laam_core)
+laam_add_gtest(test_nominal_paths SOURCES unit/cad/test_nominal_paths.cpp LIBS laam_core)
+
+laam_add_gtest(test_deposition_twin SOURCES unit/twin/test_deposition_twin.cpp LIBS laam_core)
+laam_add_gtest(test_twin_follower SOURCES unit/twin/test_twin_follower.cpp LIBS laam_core)
+laam_add_gtest(test_rapid_twin SOURCES unit/twin/test_rapid_twin.cpp LIBS laam_core)
+
+laam_add_gtest(test_scanner_model SOURCES unit/sensing/test_scanner_model.cpp LIBS laam_core)
+laam_add_gtest(test_hand_eye SOURCES unit/sensing/test_hand_eye.cpp LIBS laam_core)
+add_dependencies(test_hand_eye calibrate_hand_eye)
+
+laam_add_gtest(test_irb4400_kinematics SOURCES unit/abb/test_irb4400_kinematics.cpp
+  LIBS laam_core ${catkin_LIBRARIES})  # KDL as the reference, in the test only
+target_include_directories(test_irb4400_kinematics PRIVATE ${catkin_INCLUDE_DIRS})
+laam_add_gtest(test_rws_client SOURCES unit/abb/test_rws_client.cpp
+  LIBS laam_abb PkgConfig::CPP_HTTPLIB OpenSSL::Crypto Threads::Threads)
+laam_add_gtest(test_egm_receiver SOURCES unit/abb/test_egm_receiver.cpp LIBS laam_abb)
+laam_add_gtest(test_rapid_interpreter SOURCES unit/abb/rapid/test_rapid_interpreter.cpp LIBS laam_core)
+laam_add_gtest(test_program_validator SOURCES unit/abb/rapid/test_program_validator.cpp LIBS laam_core)
+# RapidMotion's defaults against config/bridge.yaml and cell.launch, read as the tools read them.
+laam_add_gtest(test_rapid_motion_config SOURCES unit/abb/rapid/test_rapid_motion_config.cpp
+  LIBS laam_core yaml-cpp)
+
+laam_add_gtest(test_controller_emulator SOURCES unit/emulator/test_controller_emulator.cpp
+  LIBS laam_abb_emulator)
+
+laam_add_gtest(test_build_record SOURCES unit/cell/test_build_record.cpp LIBS laam_core)
+laam_add_gtest(test_build_figures SOURCES unit/report/test_build_figures.cpp LIBS laam_core)
+add_dependencies(test_build_figures laam_report)
+
+# URDF kinematics against ABB's published wrist-centre positions (KDL, no ROS master).
+laam_add_gtest(test_urdf_kinematics SOURCES unit/urdf/test_urdf_kinematics.cpp LIBS ${catkin_LIBRARIES})
+target_include_directories(test_urdf_kinematics PRIVATE ${catkin_INCLUDE_DIRS})
+
+# ---------------------------------------------------------------------------
+# Integration tests (rostest)
+# ---------------------------------------------------------------------------
+# The scripted fake IRC5 (RWS 1.0 + EGM) as a process, and the bridge against it.
+add_executable(fake_abb_controller support/fake_abb_controller_main.cpp)
+target_link_libraries(fake_abb_controller laam_egm_proto PkgConfig::CPP_HTTPLIB OpenSSL::Crypto
+  Threads::Threads)
+laam_add_rostest_gtest(test_rapid_bridge integration/rapid_bridge.test
+  SOURCES integration/test_rapid_bridge.cpp LIBS laam_abb DEPENDS fake_abb_controller)
+# The bridge against the controller emulator (ControllerEmulator inside the test process).
+laam_add_rostest_gtest(test_rapid_bridge_emulator integration/rapid_bridge_emulator.test
+  SOURCES integration/test_rapid_bridge_emulator.cpp LIBS laam_abb_emulator laam_abb)
+# RAPID -> emulator process -> /joint_states -> robot_state_publisher -> tf, with the cell's
+# tool and work object (config/bridge.yaml).
+laam_add_rostest_gtest(test_bridge_chain integration/bridge_chain.test
+  SOURCES integration/test_bridge_chain.cpp LIBS laam_abb DEPENDS abb_controller_emulator)
+# Twin + scanner emulator + assembler in one manager, scripted robot.
+laam_add_rostest_gtest(test_sensing_chain integration/sensing_chain.test
+  SOURCES integration/test_sensing_chain.cpp LIBS laam_core)
+laam_add_rostest_gtest(test_correction_planner_node integration/correction_planner.test
+  SOURCES integration/test_correction_planner_node.cpp LIBS laam_core)
+# The whole closed loop on the simulated cell (cell.launch).
+laam_add_rostest_gtest(test_cell_closed_loop integration/cell_closed_loop.test
+  SOURCES integration/test_cell_closed_loop.cpp DEPENDS abb_controller_emulator)
+# The panel against a scripted supervisor (Qt offscreen, no RViz window).
+laam_add_rostest_gtest(test_cell_panel integration/cell_panel.test
+  SOURCES integration/test_cell_panel.cpp LIBS laam_rviz ${rviz_LIBRARIES} Qt5::Widgets)
+target_include_directories(test_cell_panel PRIVATE ${rviz_INCLUDE_DIRS})
+# RViz itself loads the panel and the cell's config (starts Xvfb, software GL).
+add_rostest(integration/rviz_loads.test DEPENDENCIES laam_rviz)

@@ -1,0 +1,142 @@
+// Build folder (BuildRecord) and the nominal top surface of a CAD part (nominalTopSurface).
+#include <gtest/gtest.h>
+#include <pcl/io/pcd_io.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "laam_correction/cell/build_record.hpp"
+#include "laam_correction/cad/part_nominal.hpp"
+#include "laam_correction/cad/stl_shapes.hpp"
+
+namespace {
+
+std::string tempRoot() {
+  char tmpl[] = "/tmp/laam_build_record_XXXXXX";
+  return ::mkdtemp(tmpl);
+}
+
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  return nlohmann::json::parse(in);
+}
+
+bool exists(const std::string& path) { return ::access(path.c_str(), F_OK) == 0; }
+
+laam::CycleRecord cycle(int i, double dh) {
+  laam::CycleRecord r;
+  r.cycle = i;
+  r.nominal_layers = 8;
+  r.delta_h = dh;
+  r.height_before = 0.0039;
+  r.height_after = 0.0041;
+  r.corrected = dh > 0.0005;
+  r.correction_layers = r.corrected ? 2 : 0;
+  r.height_error = -0.0001;
+  r.next_layers = 9;
+  return r;
+}
+
+}  // namespace
+
+TEST(BuildRecord, WritesEveryCycleAsItHappensAndASummary) {
+  const std::string root = tempRoot() + "/builds";  // created on demand
+  laam::BuildInfo info;
+  info.label = "corrected run";  // the space must not reach the folder name
+  info.layer_height = 0.0005;
+  info.cycle_height = 0.004;
+  info.total_height = 0.016;
+  info.seed = 7;
+  info.strategy = {{"nominal_track_stride", 3}};
+  laam::BuildRecord rec(root, info, "20261213-010203");
+  EXPECT_EQ(rec.dir(), root + "/20261213-010203_corrected_run");
+  EXPECT_EQ(readJson(rec.dir() + "/build.json")["seed"], 7);
+  EXPECT_DOUBLE_EQ(readJson(rec.dir() + "/build.json")["layer_height_m"].get<double>(), 0.0005);
+  EXPECT_EQ(readJson(rec.dir() + "/build.json")["strategy"]["nominal_track_stride"], 3);
+
+  rec.writeScanSidecar(1, "after deposition", "{\"profiles\": 3}\n");
+  EXPECT_EQ(readJson(rec.dir() + "/cycle_01/scan_after_deposition.json")["profiles"], 3);
+  laam::Cloud c;
+  c.push_back(pcl::PointXYZ(0.001f, 0.002f, 0.004f));
+  c.push_back(pcl::PointXYZ(-0.001f, 0.0f, 0.0042f));
+  rec.writeScan(1, "after deposition", c);
+  laam::Cloud back;
+  ASSERT_EQ(pcl::io::loadPCDFile(rec.dir() + "/cycle_01/scan_after_deposition.pcd", back), 0);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_FLOAT_EQ(back[1].z, 0.0042f);
+
+  rec.writeCycle(cycle(1, 0.0011), 0.004, 1.5e-7);
+  // Written before the build ends: a crash after this loses nothing of cycle 1.
+  const auto r1 = readJson(rec.dir() + "/cycle_01/report.json");
+  EXPECT_EQ(r1["correction_layers"], 2);
+  EXPECT_DOUBLE_EQ(r1["delta_h_m"].get<double>(), 0.0011);
+  EXPECT_DOUBLE_EQ(r1["volume_error_m3"].get<double>(), 1.5e-7);
+  EXPECT_FALSE(exists(rec.dir() + "/summary.json"));
+
+  rec.writeCycle(cycle(2, 0.0003), 0.0081, std::nullopt);
+  EXPECT_TRUE(readJson(rec.dir() + "/cycle_02/report.json")["volume_error_m3"].is_null());
+  rec.writeCycleFile(2, "rapid/layer_1_LAAM_PRINT.mod", "MODULE LAAM_PRINT\nENDMODULE\n");
+  EXPECT_TRUE(exists(rec.dir() + "/cycle_02/rapid/layer_1_LAAM_PRINT.mod"));
+
+  laam::BuildOutcome out;
+  out.nominal_layers = 16;
+  out.correction_layers = 2;
+  out.final_height = 0.0081;
+  rec.writeSummary(true, "built", out, 0.008, 3e-7, {{"centre_m", {0, 0}}, {"size_m", {0.03, 0.03}}});
+  const auto s = readJson(rec.dir() + "/summary.json");
+  EXPECT_TRUE(s["success"].get<bool>());
+  ASSERT_EQ(s["cycles"].size(), 2u);
+  EXPECT_EQ(s["cycles"][1]["cycle"], 2);
+  EXPECT_NEAR(s["height_error_m"].get<double>(), -0.0001, 1e-12);
+  EXPECT_DOUBLE_EQ(s["volume_error_m3"].get<double>(), 3e-7);
+
+  // A second build started in the same second gets its own folder.
+  laam::BuildRecord again(root, info, "20261213-010203");
+  EXPECT_NE(again.dir(), rec.dir());
+}
+
+TEST(BuildRecord, RefusesWhatItCannotWrite) {
+  laam::BuildInfo info;
+  EXPECT_THROW(laam::BuildRecord("", info, "t"), std::runtime_error);
+  EXPECT_THROW(laam::BuildRecord("/proc/laam_no_such_root", info, "t"), std::runtime_error);
+  laam::BuildRecord rec(tempRoot(), info, "t");
+  EXPECT_THROW(rec.writeScan(1, "empty", laam::Cloud()), std::runtime_error);
+  EXPECT_FALSE(exists(rec.dir() + "/cycle_01/scan_empty.pcd"));
+  EXPECT_THROW(rec.cycleDir(0), std::invalid_argument);
+}
+
+TEST(PartNominal, BoxTaperAndHole) {
+  // Box 30 x 30 x 16 mm: 16 mm inside, the substrate outside.
+  const laam::PartMesh box(laam::boxMesh(0.030, 0.030, 0.016));
+  const auto zb = laam::nominalTopSurface(box, 0.0005);
+  EXPECT_NEAR(zb(0.0, 0.0), 0.016, 1e-9);
+  EXPECT_NEAR(zb(0.0149, -0.0149), 0.016, 1e-9);
+  EXPECT_NEAR(zb(0.0151, 0.0), 0.0, 1e-12);
+  // Taper to half size at the top: at x = 12 mm (inside the base, outside the top) the
+  // highest layer whose mid-height section reaches x is where the half-width has shrunk to 12 mm.
+  const laam::PartMesh taper(laam::taperedBlockMesh(0.030, 0.030, 0.016, 0.5));
+  const auto zt = laam::nominalTopSurface(taper, 0.0005);
+  EXPECT_NEAR(zt(0.0, 0.0), 0.016, 1e-9);
+  // half-width(z) = 15 mm - 7.5 mm * z / 16 mm = 12 mm at z = 6.4 mm; layers of 0.5 mm whose
+  // middle is below 6.4 mm end at 6.5 mm.
+  EXPECT_NEAR(zt(0.012, 0.0), 0.0065, 1e-9);
+  // Through-hole 10 x 10 mm: nothing to build inside it.
+  const laam::PartMesh holed(laam::holedBlockMesh(0.030, 0.030, 0.016, 0.010, 0.010));
+  const auto zh = laam::nominalTopSurface(holed, 0.0005);
+  EXPECT_NEAR(zh(0.0, 0.0), 0.0, 1e-12);
+  EXPECT_NEAR(zh(0.010, 0.0), 0.016, 1e-9);
+  EXPECT_THROW(laam::nominalTopSurface(box, 0.0), std::invalid_argument);
+
+  // The volume error of a perfect map is zero and of a 0.5 mm overbuild is area x 0.5 mm.
+  laam::HeightGrid g = laam::makeHeightGrid(-0.02, 0.02, -0.02, 0.02, 0.0005, 0.0);
+  for (int iy = 0; iy < g.height; ++iy)
+    for (int ix = 0; ix < g.width; ++ix) g.at(ix, iy) = static_cast<float>(zb(g.cellX(ix), g.cellY(iy)));
+  EXPECT_NEAR(laam::absoluteVolumeError(g, zb), 0.0, 1e-12);
+  for (auto& z : g.z)
+    if (z > 0.01f) z += 0.0005f;
+  const double expected = 0.030 * 0.030 * 0.0005;
+  EXPECT_NEAR(laam::absoluteVolumeError(g, zb), expected, 0.08 * expected);  // cell quantisation at the rim
+}

@@ -1,0 +1,58 @@
+#include <gtest/gtest.h>
+
+#include "laam_correction/geometry/geometry_types.hpp"
+#include "laam_correction/planner/toolpath.hpp"
+#include "test_helpers.hpp"
+
+using namespace laam;
+
+TEST(GeometryTypes, SignedAreaFollowsOrientation) {
+  Ring ccw = laam_test::square(0, 0, 2);
+  EXPECT_DOUBLE_EQ(signedArea(ccw), 4.0);
+  std::reverse(ccw.vertices.begin(), ccw.vertices.end());
+  EXPECT_DOUBLE_EQ(signedArea(ccw), -4.0);
+}
+
+TEST(GeometryTypes, AreaSubtractsHoles) {
+  PolygonWithHoles p = makeRectangle(0, 0, 0.03, 0.03);
+  p.holes.push_back(laam_test::square(0, 0, 0.01));
+  EXPECT_NEAR(area(p), 0.0009 - 0.0001, 1e-15);
+  EXPECT_NEAR(area(std::vector<PolygonWithHoles>{p, p}), 2 * 0.0008, 1e-15);
+}
+
+TEST(GeometryTypes, RectangleIsCounterClockwiseAroundCentre) {
+  const PolygonWithHoles r = makeRectangle(1, 2, 4, 6);
+  ASSERT_EQ(r.outer.vertices.size(), 4u);
+  EXPECT_GT(signedArea(r.outer), 0);
+  EXPECT_EQ(r.outer.vertices[0], Point2(-1, -1));
+  EXPECT_EQ(r.outer.vertices[2], Point2(3, 5));
+}
+
+TEST(GeometryTypes, ToolPathLengthsSplitByLaserState) {
+  ToolPath path;
+  path.segments.push_back({Point3(0, 0, 0), Point3(0.003, 0.004, 0), true, 0, 0.02});
+  path.segments.push_back({Point3(0.003, 0.004, 0), Point3(0.003, 0.005, 0), false, 0, 0.05});
+  EXPECT_NEAR(path.laserOnLength(), 0.005, 1e-15);
+  EXPECT_NEAR(path.laserOffLength(), 0.001, 1e-15);
+}
+
+#include "laam_correction/geometry/section_query.hpp"
+
+TEST(SectionQuery, BoundaryIsInsideHolesAreNotAndDistances) {
+  PolygonWithHoles p = makeRectangle(0, 0, 30, 30);
+  Ring hole = laam_test::square(0, 0, 10);
+  std::reverse(hole.vertices.begin(), hole.vertices.end());
+  p.holes.push_back(hole);
+  const SectionQuery q(p);
+  EXPECT_TRUE(q.contains(10, 0));
+  EXPECT_TRUE(q.contains(15, 0)) << "the rim belongs to the part";
+  EXPECT_TRUE(q.contains(5, 0)) << "the hole's rim too";
+  EXPECT_FALSE(q.contains(0, 0)) << "inside the hole";
+  EXPECT_FALSE(q.contains(16, 0));
+  EXPECT_DOUBLE_EQ(q.boundaryDistance(10, 0), 5.0);
+  EXPECT_DOUBLE_EQ(q.boundaryDistance(13, 0), 2.0);
+  EXPECT_DOUBLE_EQ(q.boundaryDistance(20, 0), 5.0);
+  const SectionQuery two({makeRectangle(0, 0, 2, 2), makeRectangle(10, 0, 2, 2)});
+  EXPECT_TRUE(two.contains(10, 0));
+  EXPECT_FALSE(two.contains(5, 0));
+}
