@@ -88,8 +88,11 @@ laam_add_gtest(test_build_figures SOURCES unit/report/test_build_figures.cpp LIB
 add_dependencies(test_build_figures laam_report)
 
 # URDF kinematics against ABB's published wrist-centre positions (KDL, no ROS master).
-laam_add_gtest(test_urdf_kinematics SOURCES unit/urdf/test_urdf_kinematics.cpp LIBS ${catkin_LIBRARIES})
+# (its own main: it takes the URDF path from the command line)
+catkin_add_gtest(test_urdf_kinematics unit/urdf/test_urdf_kinematics.cpp)
 target_include_directories(test_urdf_kinematics PRIVATE ${catkin_INCLUDE_DIRS})
+target_compile_definitions(test_urdf_kinematics PRIVATE ${LAAM_TEST_DEFS})
+target_link_libraries(test_urdf_kinematics ${catkin_LIBRARIES})
 
 # ---------------------------------------------------------------------------
 # Integration tests (rostest)
