@@ -9,7 +9,7 @@
   <arg name="sim" default="true" doc="true: emulated controller, twin and scanner; false: the real cell"/>
   <arg name="rviz" default="false" doc="open RViz with rviz/cell.rviz and the operator panel"/>
   <arg name="controller_ip" default="127.0.0.1" doc="IRC5 address (sim: the emulator on loopback)"/>
-  <arg name="rws_port" default="$(eval 48080 if arg('sim') else 80)" doc="RWS 1.0 HTTP port (IRC5: 80)"/>
+  <arg name="rws_port" default="$(eval 28080 if arg('sim') else 80)" doc="RWS 1.0 HTTP port (IRC5: 80)"/>
   <arg name="rws_user" default="Default User"/>
   <arg name="rws_password" default="robotics"/>
   <arg name="egm_port" default="6510" doc="UDP port the controller's EGM UdpUc device sends to"/>

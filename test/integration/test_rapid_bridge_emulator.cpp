@@ -22,8 +22,8 @@ void startEmulator(bool refuse_upload = false) {
   ros::NodeHandle pnh("~");
   laam::emu::EmulatorOptions o;
   o.refuse_upload = refuse_upload;
-  pnh.param("rws_port", o.port, 48091);
-  pnh.param("egm_port", o.egm_port, 48521);
+  pnh.param("rws_port", o.port, 28091);
+  pnh.param("egm_port", o.egm_port, 28521);
   pnh.param("time_scale", o.time_scale, 4.0);
   g_emulator.reset();
   g_emulator = std::make_unique<laam::emu::ControllerEmulator>(o);

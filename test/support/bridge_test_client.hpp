@@ -73,7 +73,7 @@ class Bridge {
   Bridge() {
     ros::NodeHandle pnh("~");
     laam::RwsOptions o;
-    pnh.param("rws_port", o.port, 48081);
+    pnh.param("rws_port", o.port, 28081);
     pnh.param<std::string>("program_topic", program_topic_, "/rapid_bridge/program");
     o.request_timeout = 3.0;
     rws_ = std::make_unique<laam::RwsClient>(o);
