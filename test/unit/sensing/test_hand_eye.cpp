@@ -348,7 +348,7 @@ TEST(HandEyeCalibration, CommandLineTool) {
   dump(sphereProfiles(std::vector<Eigen::Vector3d>(8, Eigen::Vector3d::Zero())), dir + "/bad.json");
   // Initial guess: the shipped config (CAD values).
   const std::string cfg = std::string(LAAM_CALIBRATE_HAND_EYE_EXE);
-  const std::string init = std::filesystem::path(__FILE__).parent_path().parent_path().string() + "/config/hand_eye.yaml";
+  const std::string init = std::string(LAAM_CONFIG_DIR) + "/hand_eye.yaml";
   const std::string ok = cfg + " --input " + dir + "/good.json --initial " + init + " --output " + dir + "/out.yaml";
   ASSERT_EQ(std::system((ok + " > " + dir + "/ok.log 2>&1").c_str()), 0);
   std::ifstream out(dir + "/out.yaml");
