@@ -33,7 +33,7 @@ from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
 PKG = "laam_correction"
-PKG_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PKG_DIR = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # test/integration/ -> package
 CONFIG = os.environ.get("LAAM_RVIZ_CONFIG", os.path.join(PKG_DIR, "rviz", "cell.rviz"))
 TIMEOUT_S = 120.0  # software GL start-up on a loaded 2-core machine
 SUMMARY_RE = re.compile(r"CellPanel: displays: (\d+) ok, (\d+) warning\(s\), (\d+) error\(s\)")
