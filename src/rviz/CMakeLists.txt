@@ -1,12 +1,35 @@
-# laam_rviz: the RViz operator panel (rviz_plugins.xml). Only this target links Qt and needs moc.
-add_library(laam_rviz cell_panel.cpp cell_panel.hpp)
+# The RViz operator panel (rviz_plugins.xml). Only these targets link Qt and need moc.
+#
+# laam_rviz_widgets: the boxes on screen, plain QWidgets built against Qt alone, so a ROS
+# include there does not compile (and they can be tested without a master).
+add_library(laam_rviz_widgets STATIC
+  panel_text.hpp
+  mailbox.cpp mailbox.hpp
+  log_view.cpp log_view.hpp
+  cell_status_view.cpp cell_status_view.hpp
+  build_form.cpp build_form.hpp
+  manual_steps_box.cpp manual_steps_box.hpp
+  progress_view.cpp progress_view.hpp
+  planner_params_box.cpp planner_params_box.hpp)
+set_target_properties(laam_rviz_widgets PROPERTIES AUTOMOC ON POSITION_INDEPENDENT_CODE ON)
+target_include_directories(laam_rviz_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Qt's keywords clash with Boost.Signals / Python headers; the panel uses Q_SIGNALS / Q_SLOTS.
+target_compile_definitions(laam_rviz_widgets PUBLIC QT_NO_KEYWORDS)
+target_compile_options(laam_rviz_widgets PRIVATE ${LAAM_WARNINGS})
+target_link_libraries(laam_rviz_widgets PUBLIC Qt5::Widgets)
+
+# laam_rviz: the rviz::Panel plugin, the ROS side that feeds the widgets.
+add_library(laam_rviz
+  cell_panel.cpp cell_panel.hpp
+  planner_link.cpp planner_link.hpp
+  display_watcher.cpp display_watcher.hpp
+  message_text.cpp message_text.hpp
+  async_ros.cpp async_ros.hpp)
 set_target_properties(laam_rviz PROPERTIES AUTOMOC ON)
 target_include_directories(laam_rviz PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(laam_rviz PRIVATE
   ${PROJECT_SOURCE_DIR}/src ${catkin_INCLUDE_DIRS} ${rviz_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
-# Qt's keywords clash with Boost.Signals / Python headers; the panel uses Q_SIGNALS / Q_SLOTS.
-target_compile_definitions(laam_rviz PUBLIC QT_NO_KEYWORDS)
 target_compile_options(laam_rviz PRIVATE ${LAAM_WARNINGS})
-target_link_libraries(laam_rviz ${catkin_LIBRARIES} ${rviz_LIBRARIES} Qt5::Widgets)
+target_link_libraries(laam_rviz laam_rviz_widgets ${catkin_LIBRARIES} ${rviz_LIBRARIES} Qt5::Widgets)
 add_dependencies(laam_rviz ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 install(TARGETS laam_rviz LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})

@@ -5,16 +5,23 @@
 // planner's dynamic_reconfigure server (/laam/correction_planner), and shows the build's
 // feedback, /laam/plan/report and /laam/robot/state. See docs/operator_panel.md.
 //
+// Layout of the code (after rviz_plugin_tutorials' TeleopPanel / DriveWidget): the boxes on
+// screen are plain QWidgets without ROS (CellStatusView, BuildForm, ManualStepsBox,
+// ProgressView, PlannerParamsBox, LogView) that emit signals for what the operator does; this
+// class owns the ROS side (action client, subscriptions, service calls, the planner's
+// parameters, the .rviz config) and feeds them.
+//
 // Threading: every ROS callback runs on the panel's own callback queue, served by an
 // AsyncSpinner; service calls and service look-ups run on detached worker threads. None of
 // them touches a widget: they post closures to the GUI thread through a Mailbox, which the
 // destructor closes so that late results are dropped instead of reaching a deleted panel.
 #pragma once
 
+#include "log_view.hpp"
+#include "mailbox.hpp"
+
 #ifndef Q_MOC_RUN
 #include <actionlib/client/simple_action_client.h>
-#include <dynamic_reconfigure/Config.h>
-#include <dynamic_reconfigure/ConfigDescription.h>
 #include <actionlib_msgs/GoalStatusArray.h>
 #include <laam_correction/BuildPartAction.h>
 #include <laam_correction/DefectReport.h>
@@ -28,98 +35,68 @@
 
 #include <atomic>
 #include <functional>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <set>
 #include <string>
-#include <vector>
 
-class QCheckBox;
-class QDoubleSpinBox;
-class QLabel;
-class QLineEdit;
-class QPlainTextEdit;
-class QProgressBar;
-class QPushButton;
-class QSpinBox;
 class QTimer;
-class QWidget;
 
 namespace laam_correction {
 
-// Closures from non-GUI threads to the GUI thread; close() makes later posts no-ops.
-class Mailbox {
- public:
-  explicit Mailbox(QObject* target) : target_(target) {}
-  void post(std::function<void()> f);
-  void close();
-  bool open();
+class BuildForm;
+class CellStatusView;
+class DisplayWatcher;
+class ManualStepsBox;
+class PlannerLink;
+class PlannerParamsBox;
+class ProgressView;
 
- private:
-  std::mutex mutex_;
-  QObject* target_;
-};
-
+/// The operator panel (pluginlib class laam_correction/CellPanel): starts, follows, pauses and
+/// cancels builds, triggers manual steps and tunes the correction planner.
 class CellPanel : public rviz::Panel {
   Q_OBJECT
  public:
   // Interface names (DESIGN.md; docs/operator_panel.md).
+  /// The BuildPart action.
   static constexpr const char* kBuildAction = "/laam/build";
+  /// Prefix of the supervisor's Trigger services.
   static constexpr const char* kSupervisorNs = "/laam/supervisor/";
+  /// The correction planner's dynamic_reconfigure namespace.
   static constexpr const char* kPlannerNs = "/laam/correction_planner";
+  /// The planner's DefectReport topic.
   static constexpr const char* kReportTopic = "/laam/plan/report";
+  /// The RAPID bridge's RobotState topic.
   static constexpr const char* kRobotStateTopic = "/laam/robot/state";
 
+  /// Builds the widgets and connects to ROS (RViz has called ros::init before loading plugins).
   explicit CellPanel(QWidget* parent = nullptr);
+  /// Stops the ROS side first; late results from worker threads are dropped.
   ~CellPanel() override;
 
+  /// Starts watching RViz's displays (the display context exists only inside RViz).
   void onInitialize() override;
+  /// Restores the build settings and planner values from the .rviz file (SI).
   void load(const rviz::Config& config) override;
+  /// Saves the build settings and planner values to the .rviz file (SI).
   void save(rviz::Config config) const override;
 
  private Q_SLOTS:
   void onStart();
-  void onPause();
-  void onResume();
   void onCancel();
-  void onScanNow();
-  void onPlanNow();
-  void onExecuteCorrection();
-  void onApplyParameters();
-  void onRevertParameters();
-  void onBrowsePartFile();
   void onPoll();
-  void onCheckDisplays();
-  void onSettingEdited();
-  void onParameterEdited();
 
  private:
   using Client = actionlib::SimpleActionClient<laam_correction::BuildPartAction>;
-  enum class Severity { Info, Warn, Error };
-
-  // One live-tunable planner parameter: SI on the wire, scaled for display.
-  struct PlannerParam {
-    std::string name;   // dynamic_reconfigure name
-    QString label;
-    QString unit;       // shown unit ("mm" or "")
-    double scale;       // display value = SI value * scale
-    int decimals;
-    bool is_int;
-    double default_si;  // paper / core default, used until the server reports its value
-    QDoubleSpinBox* box = nullptr;
-    bool on_server = false;
-  };
 
   QWidget* buildUi();
   void setupRos();
-  void log(Severity severity, const QString& text);
+  void log(LogSeverity severity, const QString& text);
   void updateEnabled();
   void callTrigger(const std::string& service, const QString& what);
   void onTriggerDone(const std::string& service, const QString& what, bool reached, bool success,
                      const QString& message);
-  void startServicePoller();
   void onRosThread(std::function<void()> f);  // runs f on the panel's ROS callback queue
+  std::function<void(std::function<void()>)> poster() const;  // posts to the GUI thread
 
   // GUI-thread handlers of posted ROS data.
   void handleActive(int generation);
@@ -132,17 +109,15 @@ class CellPanel : public rviz::Panel {
                   const laam_correction::BuildPartResult* result);
   void handleReport(const laam_correction::DefectReport& report);
   void handleRobotState(const laam_correction::RobotState& state);
-  void handleDescription(const dynamic_reconfigure::ConfigDescription& description);
-  void handleParameterUpdate(const dynamic_reconfigure::Config& config);
   void handleServices(const std::set<std::string>& present);
-  void showStep(const std::string& step);
 
   // ROS (constructed after ros::init, which RViz has done before loading plugins).
   ros::NodeHandle nh_;
   ros::CallbackQueue queue_;
   std::unique_ptr<ros::AsyncSpinner> spinner_;
   std::unique_ptr<Client> client_;
-  ros::Subscriber report_sub_, robot_sub_, description_sub_, update_sub_, status_sub_, feedback_sub_;
+  ros::Subscriber report_sub_, robot_sub_, status_sub_, feedback_sub_;
+  std::unique_ptr<PlannerLink> planner_;
   ros::Publisher cancel_pub_;
   std::shared_ptr<Mailbox> mailbox_;
   std::shared_ptr<std::atomic<bool>> poller_stop_;
@@ -161,50 +136,21 @@ class CellPanel : public rviz::Panel {
   double goal_layer_height_ = 0.0;
   bool planner_present_ = false;
   bool planner_known_ = false;
-  bool parameters_dirty_ = false;
   std::set<std::string> services_;        // supervisor / planner services seen running
   std::set<std::string> pending_calls_;   // Trigger services with a call in flight
   std::string last_robot_event_;
   ros::WallTime last_robot_state_;
   bool robot_silent_logged_ = false;
-  std::map<QString, int> display_levels_;  // display name -> last logged status level
-  QString display_summary_;
-  std::vector<PlannerParam> params_;
 
-  // Widgets.
-  QLabel* supervisor_label_ = nullptr;
-  QLabel* planner_label_ = nullptr;
-  QLabel* robot_label_ = nullptr;
-  QLabel* laser_label_ = nullptr;
-  QLineEdit* part_file_ = nullptr;
-  QPushButton* browse_button_ = nullptr;
-  QDoubleSpinBox* layer_height_ = nullptr;   // mm
-  QDoubleSpinBox* cycle_height_ = nullptr;   // mm
-  QLabel* cycle_layers_label_ = nullptr;
-  QDoubleSpinBox* total_height_ = nullptr;   // mm
-  QCheckBox* correction_ = nullptr;
-  QSpinBox* seed_ = nullptr;
-  QPushButton* start_button_ = nullptr;
-  QPushButton* pause_button_ = nullptr;
-  QPushButton* resume_button_ = nullptr;
-  QPushButton* cancel_button_ = nullptr;
-  QPushButton* scan_button_ = nullptr;
-  QPushButton* plan_button_ = nullptr;
-  QPushButton* execute_button_ = nullptr;
-  std::vector<QLabel*> step_labels_;
-  QLabel* cycle_label_ = nullptr;
-  QLabel* layer_label_ = nullptr;
-  QProgressBar* progress_ = nullptr;
-  QLabel* delta_h_label_ = nullptr;
-  QLabel* height_label_ = nullptr;
-  QLabel* volume_label_ = nullptr;
-  QLabel* timing_label_ = nullptr;
-  QLabel* params_note_ = nullptr;
-  QPushButton* apply_button_ = nullptr;
-  QPushButton* revert_button_ = nullptr;
-  QPlainTextEdit* log_ = nullptr;
+  // Widgets (owned by Qt).
+  CellStatusView* status_ = nullptr;
+  BuildForm* build_ = nullptr;
+  ManualStepsBox* manual_ = nullptr;
+  ProgressView* progress_ = nullptr;
+  PlannerParamsBox* params_ = nullptr;
+  LogView* log_ = nullptr;
+  DisplayWatcher* displays_ = nullptr;
   QTimer* poll_timer_ = nullptr;
-  QTimer* display_timer_ = nullptr;
 };
 
 }  // namespace laam_correction

@@ -6,6 +6,7 @@
 #include <actionlib/server/simple_action_server.h>
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <actionlib/client/simple_action_client.h>
+#include <dynamic_reconfigure/ConfigDescription.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <rviz/config.h>
