@@ -115,6 +115,9 @@ laam_add_rostest_gtest(test_correction_planner_node integration/correction_plann
 # The whole closed loop on the simulated cell (cell.launch).
 laam_add_rostest_gtest(test_cell_closed_loop integration/cell_closed_loop.test
   SOURCES integration/test_cell_closed_loop.cpp DEPENDS abb_controller_emulator)
+# The panel's plain widgets without ROS (Qt offscreen; its own main makes the QApplication).
+catkin_add_gtest(test_panel_widgets unit/rviz/test_panel_widgets.cpp)
+target_link_libraries(test_panel_widgets laam_rviz_widgets)
 # The panel against a scripted supervisor (Qt offscreen, no RViz window).
 laam_add_rostest_gtest(test_cell_panel integration/cell_panel.test
   SOURCES integration/test_cell_panel.cpp LIBS laam_rviz ${rviz_LIBRARIES} Qt5::Widgets)
