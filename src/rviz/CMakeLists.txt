@@ -29,7 +29,9 @@ set_target_properties(laam_rviz PROPERTIES AUTOMOC ON)
 target_include_directories(laam_rviz PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(laam_rviz PRIVATE
   ${PROJECT_SOURCE_DIR}/src ${catkin_INCLUDE_DIRS} ${rviz_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+target_compile_definitions(laam_rviz PUBLIC QT_NO_KEYWORDS)
 target_compile_options(laam_rviz PRIVATE ${LAAM_WARNINGS})
-target_link_libraries(laam_rviz laam_rviz_widgets ${catkin_LIBRARIES} ${rviz_LIBRARIES} Qt5::Widgets)
+# The widgets are linked into the plugin only (consumers link laam_rviz, not a second copy).
+target_link_libraries(laam_rviz PRIVATE laam_rviz_widgets PUBLIC ${catkin_LIBRARIES} ${rviz_LIBRARIES} Qt5::Widgets)
 add_dependencies(laam_rviz ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 install(TARGETS laam_rviz LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
