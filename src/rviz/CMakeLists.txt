@@ -1,8 +1,8 @@
 # The RViz operator panel (rviz_plugins.xml). Only these targets link Qt and need moc.
 #
-# laam_rviz_widgets: the boxes on screen, plain QWidgets built against Qt alone, so a ROS
-# include there does not compile (and they can be tested without a master).
-add_library(laam_rviz_widgets STATIC
+# laam_rviz_widgets: the boxes on screen, plain QWidgets linked against Qt alone (testable
+# without a master). ROS headers sit in /usr/include, so the rule is checked here as well.
+set(_laam_rviz_widget_files
   panel_text.hpp
   mailbox.cpp mailbox.hpp
   log_view.cpp log_view.hpp
@@ -11,6 +11,14 @@ add_library(laam_rviz_widgets STATIC
   manual_steps_box.cpp manual_steps_box.hpp
   progress_view.cpp progress_view.hpp
   planner_params_box.cpp planner_params_box.hpp)
+foreach(_f ${_laam_rviz_widget_files})
+  file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/${_f} _ros_includes
+    REGEX "#include [<\"](ros|rviz|nodelet|pluginlib|actionlib|dynamic_reconfigure|std_srvs|laam_correction/[A-Z])")
+  if(_ros_includes)
+    message(FATAL_ERROR "src/rviz/${_f} is a plain widget but includes ROS: ${_ros_includes}")
+  endif()
+endforeach()
+add_library(laam_rviz_widgets STATIC ${_laam_rviz_widget_files})
 set_target_properties(laam_rviz_widgets PROPERTIES AUTOMOC ON POSITION_INDEPENDENT_CODE ON)
 target_include_directories(laam_rviz_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Qt's keywords clash with Boost.Signals / Python headers; the panel uses Q_SIGNALS / Q_SLOTS.
