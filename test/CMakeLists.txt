@@ -51,6 +51,10 @@ laam_add_gtest(test_core LIBS laam_core SOURCES
   unit/planner/test_correction_planner.cpp
   unit/cell/test_build_cycle.cpp
   unit/cell/test_build_runner.cpp
+  unit/cell/test_build_goal.cpp
+  unit/cell/test_build_progress.cpp
+  unit/cell/test_scan_pass.cpp
+  unit/cell/test_operation_gate.cpp
   unit/io/test_io.cpp
   unit/abb/rapid/test_rapid_writer.cpp)
 laam_add_gtest(test_real_scan SOURCES unit/planner/test_real_scan.cpp LIBS laam_core)
@@ -84,6 +88,8 @@ laam_add_gtest(test_controller_emulator SOURCES unit/emulator/test_controller_em
   LIBS laam_abb_emulator)
 
 laam_add_gtest(test_build_record SOURCES unit/cell/test_build_record.cpp LIBS laam_core)
+# The ROS-side message conversions and plan markers (message headers, no ROS master).
+laam_add_gtest(test_msg_conversions SOURCES unit/ros_support/test_msg_conversions.cpp LIBS laam_ros_support)
 laam_add_gtest(test_build_figures SOURCES unit/report/test_build_figures.cpp LIBS laam_core)
 add_dependencies(test_build_figures laam_report)
 

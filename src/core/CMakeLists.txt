@@ -34,7 +34,11 @@ set(LAAM_CORE_ABB
 set(LAAM_CORE_CELL
   cell/build_cycle.cpp
   cell/build_runner.cpp
-  cell/build_record.cpp)
+  cell/build_record.cpp
+  cell/build_goal.cpp
+  cell/build_progress.cpp
+  cell/scan_pass.cpp
+  cell/operation_gate.cpp)
 set(LAAM_CORE_REPORT
   report/build_figures.cpp
   report/plan_image.cpp)

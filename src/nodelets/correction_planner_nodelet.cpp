@@ -38,72 +38,10 @@
 #include "laam_correction/planner/correction_planner.hpp"
 #include "laam_correction/planner/deposition_region.hpp"
 #include "laam_correction/cad/stl_slicer.hpp"
-#include "ros_support/toolpath_conversions.hpp"
+#include "ros_support/msg_conversions.hpp"
+#include "ros_support/plan_markers.hpp"
 
 namespace laam_correction {
-
-namespace {
-
-laam::PlannerParams toParams(const CorrectionPlannerConfig& c) {
-  laam::PlannerParams p;
-  p.filter.voxel_size = c.voxel_size;
-  p.filter.outlier_mean_k = c.outlier_mean_k;
-  p.filter.outlier_stddev = c.outlier_stddev;
-  p.dbscan.eps = c.dbscan_eps;
-  p.dbscan.min_pts = c.dbscan_min_pts;
-  p.hull_delta = c.hull_delta;
-  p.hull_core_only = c.hull_core_only;
-  p.boundary_snap = c.boundary_snap;
-  p.edge_margin = c.edge_margin;
-  p.zigzag.dx = c.zigzag_dx;
-  p.zigzag.dy = c.zigzag_dy;
-  p.zigzag.nl = c.zigzag_nl;
-  p.layer_height = c.layer_height;
-  p.print_speed = c.print_speed;
-  p.travel_speed = c.travel_speed;
-  p.min_on_length = c.min_on_length;
-  p.max_layers = c.max_layers;
-  p.region_inset = c.region_inset;
-  p.end_trim = c.end_trim;
-  p.track_stride = c.track_stride;
-  p.alternate_hatch = c.alternate_hatch;
-  return p;
-}
-
-std_msgs::ColorRGBA rgba(float r, float g, float b, float a = 1.0f) {
-  std_msgs::ColorRGBA c;
-  c.r = r;
-  c.g = g;
-  c.b = b;
-  c.a = a;
-  return c;
-}
-
-geometry_msgs::Point pt(double x, double y, double z) {
-  geometry_msgs::Point p;
-  p.x = x;
-  p.y = y;
-  p.z = z;
-  return p;
-}
-
-// Distinct colours for cluster ids (golden-angle hue walk), noise grey.
-std_msgs::ColorRGBA clusterColour(int id) {
-  if (id < 0) return rgba(0.5f, 0.5f, 0.5f);
-  const double h = std::fmod(id * 0.618033988749895, 1.0) * 6.0;
-  const int i = static_cast<int>(h);
-  const float f = static_cast<float>(h - i), q = 1.0f - f;
-  switch (i % 6) {
-    case 0: return rgba(1, f, 0);
-    case 1: return rgba(q, 1, 0);
-    case 2: return rgba(0, 1, f);
-    case 3: return rgba(0, q, 1);
-    case 4: return rgba(f, 0, 1);
-    default: return rgba(1, 0, q);
-  }
-}
-
-}  // namespace
 
 class CorrectionPlannerNodelet : public nodelet::Nodelet {
  private:
@@ -211,7 +149,7 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
     sensor_msgs::PointCloud2ConstPtr scan;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      params_ = toParams(c);
+      params_ = toPlannerParams(c);
       if (c.replan_on_change) scan = last_scan_;
     }
     if (scan) plan(scan);  // live tuning: show the effect on the last scan at once
@@ -320,109 +258,20 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
       return fail(e.what());
     }
 
-    report->points_input = result.filter_stats.input;
-    report->points_non_finite = result.filter_stats.non_finite;
-    report->points_filtered = result.filter_stats.output;
-    report->points_inside = result.points_inside;
-    report->z_min = result.z_min;
-    report->z_max = result.z_max;
-    report->z_mean = result.z_mean;
-    report->delta_h = result.delta_h;
-    report->layer_height = result.layer_height;
-    report->correct = result.correct;
-    report->correction_layers = result.layers.size();
-    for (const auto& l : result.layers) {
-      report->layer_z_ref.push_back(l.z_ref);
-      report->layer_region_area.push_back(l.region_area);
-    }
-    report->cross_section_area = laam::area(section);
-    report->volume_to_fill = result.volume_below_top;
-    report->volume_above_mean = result.volume_above_mean;
-    report->time_filter = result.times.filter;
-    report->time_slice = result.times.slice;
-    report->time_dbscan = result.times.dbscan;
-    report->time_hull = result.times.hull;
-    report->time_region = result.times.region;
-    report->time_toolpath = result.times.toolpath;
-    report->time_total = result.times.total;
-    for (const auto& w : result.warnings) report->warnings.push_back(w);
+    fillReport(result, laam::area(section), *report);
 
-    auto path = boost::make_shared<laam_correction::ToolPath>();
+    auto path = boost::make_shared<laam_correction::ToolPath>(
+        toToolPathMsg(result.toolpath, frame_, ros::Time::now(), "correction", cycle, result.layer_height));
     if (out_path) *out_path = path;
-    path->header.frame_id = frame_;
-    path->header.stamp = ros::Time::now();
-    path->kind = "correction";
-    path->cycle = cycle;
-    path->layer_height = result.layer_height;
-    toSegmentsMsg(result.toolpath, *path);
-    if (markers_pub_.getNumSubscribers() > 0) publishMarkers(result, section, path->header.stamp);
+    if (markers_pub_.getNumSubscribers() > 0)
+      markers_pub_.publish(boost::make_shared<visualization_msgs::MarkerArray>(
+          planMarkers(result, section, frame_, path->header.stamp)));
     toolpath_pub_.publish(boost::shared_ptr<const laam_correction::ToolPath>(path));
     report_pub_.publish(boost::shared_ptr<const laam_correction::DefectReport>(report));
     NODELET_INFO("cycle %d: delta h %.3f mm (h %.3f mm) -> %s, %zu correction layers, %zu segments, %.0f ms", cycle,
                  result.delta_h * 1e3, result.layer_height * 1e3, result.correct ? "correct" : "no correction",
                  result.layers.size(), result.toolpath.segments.size(), result.times.total * 1e3);
     return true;
-  }
-
-  void publishMarkers(const laam::CorrectionPlan& plan, const laam::PolygonWithHoles& section, const ros::Time& stamp) {
-    auto array = boost::make_shared<visualization_msgs::MarkerArray>();
-    visualization_msgs::Marker clear;
-    clear.header.frame_id = frame_;
-    clear.header.stamp = stamp;
-    clear.action = visualization_msgs::Marker::DELETEALL;  // drop the previous plan's markers
-    array->markers.push_back(clear);
-    int id = 0;
-    auto base = [&](const std::string& ns, int type, double width) {
-      visualization_msgs::Marker m;
-      m.header.frame_id = frame_;
-      m.header.stamp = stamp;
-      m.ns = ns;
-      m.id = id++;
-      m.type = type;
-      m.action = visualization_msgs::Marker::ADD;
-      m.pose.orientation.w = 1.0;
-      m.scale.x = width;
-      m.scale.y = width;
-      m.color = rgba(1, 1, 1);
-      return m;
-    };
-    auto ring = [&](const std::string& ns, const laam::Ring& r, double z, const std_msgs::ColorRGBA& c) {
-      visualization_msgs::Marker m = base(ns, visualization_msgs::Marker::LINE_STRIP, 0.0002);
-      m.color = c;
-      for (const auto& v : r.vertices) m.points.push_back(pt(v.x(), v.y(), z));
-      if (!r.vertices.empty()) m.points.push_back(m.points.front());
-      array->markers.push_back(m);
-    };
-    ring("cross_section", section.outer, plan.z_max, rgba(0.8f, 0.8f, 0.8f));
-    for (const auto& h : section.holes) ring("cross_section", h, plan.z_max, rgba(0.8f, 0.8f, 0.8f));
-    for (const auto& layer : plan.layers) {
-      visualization_msgs::Marker pts = base("clusters", visualization_msgs::Marker::POINTS, 0.0002);
-      for (std::size_t i = 0; i < layer.above.size(); ++i) {
-        pts.points.push_back(pt(layer.above[i].x(), layer.above[i].y(), layer.z_ref));
-        pts.colors.push_back(clusterColour(i < layer.labels.size() ? layer.labels[i] : -1));
-      }
-      if (!pts.points.empty()) array->markers.push_back(pts);
-      for (const auto& c : layer.clusters) {
-        ring("hulls", c.hull.ring, layer.z_ref, clusterColour(c.id));
-        for (const auto& d : c.dents) ring("hulls", d, layer.z_ref, rgba(1, 1, 0));
-      }
-      for (const auto& poly : layer.region) {
-        ring("region", poly.outer, layer.z_tool, rgba(0, 0, 1));
-        for (const auto& h : poly.holes) ring("region", h, layer.z_tool, rgba(0, 0, 1));
-      }
-    }
-    visualization_msgs::Marker on = base("laser_on", visualization_msgs::Marker::LINE_LIST, 0.0003);
-    visualization_msgs::Marker off = base("laser_off", visualization_msgs::Marker::LINE_LIST, 0.0001);
-    on.color = rgba(1, 0, 0);
-    off.color = rgba(0, 1, 0);
-    for (const auto& s : plan.toolpath.segments) {
-      auto& m = s.laser_on ? on : off;
-      m.points.push_back(pt(s.start.x(), s.start.y(), s.start.z()));
-      m.points.push_back(pt(s.end.x(), s.end.y(), s.end.z()));
-    }
-    if (!on.points.empty()) array->markers.push_back(on);
-    if (!off.points.empty()) array->markers.push_back(off);
-    markers_pub_.publish(boost::shared_ptr<const visualization_msgs::MarkerArray>(array));
   }
 
   std::string frame_;

@@ -16,39 +16,49 @@
 
 namespace laam {
 
+/// What build.json records about a build: the goal and the strategy used.
 struct BuildInfo {
-  std::string label = "build";    // folder suffix, [A-Za-z0-9_-] (others become '_')
-  std::string part_file;          // the goal's part file (empty: the default block)
-  double layer_height = 0.0;      // m
-  double cycle_height = 0.0;      // m
-  double total_height = 0.0;      // m
-  bool correction = true;
-  unsigned seed = 0;
-  nlohmann::json strategy = nlohmann::json::object();  // build strategy parameters (build.json)
+  std::string label = "build";    ///< folder suffix, [A-Za-z0-9_-] (others become '_')
+  std::string part_file;          ///< the goal's part file (empty: the default block)
+  double layer_height = 0.0;      ///< m
+  double cycle_height = 0.0;      ///< m
+  double total_height = 0.0;      ///< m
+  bool correction = true;         ///< false: the open-loop baseline
+  unsigned seed = 0;              ///< the twin's powder-flow seed
+  nlohmann::json strategy = nlohmann::json::object();  ///< build strategy parameters (build.json)
 };
 
-// Report of one finished cycle as written to cycle_NN/report.json and summary.json.
+/// Report of one finished cycle as written to cycle_NN/report.json and summary.json.
 nlohmann::json cycleToJson(const CycleRecord& rec, double nominal_top, std::optional<double> volume_error);
 
+/// cycle_NN/plan.json: the planner's decision on one scan and its tool path (m, m/s, s).
+nlohmann::json planRecordJson(const CorrectionPlan& plan, int cycle, double nominal_height);
+
+/// The build folder, written file by file as the build goes.
 class BuildRecord {
  public:
-  // Creates a new, unique folder under root (created if missing) and writes build.json.
-  // Throws std::runtime_error with the reason (root not writable, ...).
+  /// Creates a new, unique folder under root (created if missing) and writes build.json.
+  /// Throws std::runtime_error with the reason (root not writable, ...).
   BuildRecord(const std::string& root, const BuildInfo& info, const std::string& timestamp);
 
+  /// The build's folder.
   const std::string& dir() const { return dir_; }
-  // cycle_NN (created on first use).
+  /// cycle_NN (created on first use).
   std::string cycleDir(int cycle);
-  // Writes <cycle dir>/<name> (name may contain one sub-folder, e.g. "rapid/LAAM_PRINT.mod").
+  /// Writes <cycle dir>/<name> (name may contain one sub-folder, e.g. "rapid/LAAM_PRINT.mod").
   void writeCycleFile(int cycle, const std::string& name, const std::string& contents);
-  // Binary PCD with fields x y z (float32, m).
+  /// Binary PCD with fields x y z (float32, m).
   void writeScan(int cycle, const std::string& what, const Cloud& cloud);
-  // cycle_NN/scan_<what>.json: the assembler's sidecar of that scan (poses, counters, times).
+  /// cycle_NN/scan_<what>.json: the assembler's sidecar of that scan (poses, counters, times).
   void writeScanSidecar(int cycle, const std::string& what, const std::string& json_text);
+  /// cycle_NN/plan.json (planRecordJson) of the plan made at nominal_height (m).
+  void writePlan(int cycle, double nominal_height, const CorrectionPlan& plan);
+  /// cycle_NN/report.json (cycleToJson), also kept for summary.json.
   void writeCycle(const CycleRecord& rec, double nominal_top, std::optional<double> volume_error);
-  // summary.json: the cycles written so far, totals and the outcome.
+  /// summary.json: the cycles written so far, totals and the outcome.
   void writeSummary(bool success, const std::string& message, const BuildOutcome& outcome, double target_height,
                     std::optional<double> volume_error, const nlohmann::json& section);
+  /// Writes <build dir>/<relative> atomically.
   void writeFile(const std::string& relative, const std::string& contents);
 
  private:
@@ -56,7 +66,7 @@ class BuildRecord {
   std::vector<nlohmann::json> cycles_;
 };
 
-// "after deposition" -> "after_deposition": a file-name-safe form of a short phrase.
+/// "after deposition" -> "after_deposition": a file-name-safe form of a short phrase.
 std::string fileSafe(const std::string& text);
 
 }  // namespace laam

@@ -119,6 +119,33 @@ void BuildRecord::writeScanSidecar(int cycle, const std::string& what, const std
   writeCycleFile(cycle, "scan_" + fileSafe(what) + ".json", json_text);
 }
 
+nlohmann::json planRecordJson(const CorrectionPlan& plan, int cycle, double nominal_height) {
+  nlohmann::json j = {{"units", {{"length", "m"}, {"time", "s"}}},
+                      {"cycle", cycle},
+                      {"nominal_height_m", nominal_height},
+                      {"z_min_m", plan.z_min},
+                      {"z_max_m", plan.z_max},
+                      {"z_mean_m", plan.z_mean},
+                      {"delta_h_m", plan.delta_h},
+                      {"correct", plan.correct},
+                      {"correction_layers", plan.layers.size()},
+                      {"time_total_s", plan.times.total},
+                      {"warnings", plan.warnings}};
+  nlohmann::json segs = nlohmann::json::array();
+  for (const auto& s : plan.toolpath.segments)
+    segs.push_back({{"start", {s.start.x(), s.start.y(), s.start.z()}},
+                    {"end", {s.end.x(), s.end.y(), s.end.z()}},
+                    {"laser_on", s.laser_on},
+                    {"layer", s.layer},
+                    {"speed", s.speed}});
+  j["segments"] = segs;
+  return j;
+}
+
+void BuildRecord::writePlan(int cycle, double nominal_height, const CorrectionPlan& plan) {
+  writeCycleFile(cycle, "plan.json", planRecordJson(plan, cycle, nominal_height).dump(1) + "\n");
+}
+
 void BuildRecord::writeCycle(const CycleRecord& rec, double nominal_top, std::optional<double> volume_error) {
   nlohmann::json j = cycleToJson(rec, nominal_top, volume_error);
   writeCycleFile(rec.cycle, "report.json", j.dump(1) + "\n");

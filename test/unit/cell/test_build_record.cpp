@@ -140,3 +140,43 @@ TEST(PartNominal, BoxTaperAndHole) {
   const double expected = 0.030 * 0.030 * 0.0005;
   EXPECT_NEAR(laam::absoluteVolumeError(g, zb), expected, 0.08 * expected);  // cell quantisation at the rim
 }
+
+TEST(BuildRecord, WritesThePlan) {
+  laam::CorrectionPlan plan;
+  plan.z_min = 0.0071;
+  plan.z_max = 0.0093;
+  plan.z_mean = 0.008;
+  plan.delta_h = 0.0022;
+  plan.correct = true;
+  plan.layers.resize(3);
+  plan.times.total = 0.25;
+  plan.warnings = {"two islands"};
+  laam::ToolSegment s;
+  s.start = laam::Point3(0.001, -0.002, 0.0076);
+  s.end = laam::Point3(0.001, 0.002, 0.0076);
+  s.laser_on = true;
+  s.layer = 1;
+  s.speed = 0.02;
+  plan.toolpath.segments = {s};
+  const std::string root = tempRoot();
+  laam::BuildRecord rec(root, laam::BuildInfo{}, "20260101-000000");
+  rec.writePlan(2, 0.008, plan);
+  const auto j = readJson(rec.dir() + "/cycle_02/plan.json");
+  EXPECT_EQ(j["cycle"], 2);
+  EXPECT_EQ(j["units"]["length"], "m");
+  EXPECT_DOUBLE_EQ(j["nominal_height_m"].get<double>(), 0.008);
+  EXPECT_DOUBLE_EQ(j["z_min_m"].get<double>(), 0.0071);
+  EXPECT_DOUBLE_EQ(j["z_max_m"].get<double>(), 0.0093);
+  EXPECT_DOUBLE_EQ(j["z_mean_m"].get<double>(), 0.008);
+  EXPECT_DOUBLE_EQ(j["delta_h_m"].get<double>(), 0.0022);
+  EXPECT_EQ(j["correct"], true);
+  EXPECT_EQ(j["correction_layers"], 3);
+  EXPECT_DOUBLE_EQ(j["time_total_s"].get<double>(), 0.25);
+  EXPECT_EQ(j["warnings"], nlohmann::json({"two islands"}));
+  ASSERT_EQ(j["segments"].size(), 1u);
+  EXPECT_DOUBLE_EQ(j["segments"][0]["end"][1].get<double>(), 0.002);
+  EXPECT_EQ(j["segments"][0]["laser_on"], true);
+  EXPECT_EQ(j["segments"][0]["layer"], 1);
+  EXPECT_DOUBLE_EQ(j["segments"][0]["speed"].get<double>(), 0.02);
+  EXPECT_EQ(j, laam::planRecordJson(plan, 2, 0.008));
+}

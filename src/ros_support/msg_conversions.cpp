@@ -1,0 +1,180 @@
+#include "ros_support/msg_conversions.hpp"
+
+namespace laam_correction {
+
+geometry_msgs::Point toPointMsg(const laam::Point3& p) {
+  geometry_msgs::Point m;
+  m.x = p.x();
+  m.y = p.y();
+  m.z = p.z();
+  return m;
+}
+
+laam::Point3 fromPointMsg(const geometry_msgs::Point& m) { return laam::Point3(m.x, m.y, m.z); }
+
+void toSegmentsMsg(const laam::ToolPath& path, ToolPath& msg) {
+  msg.segments.reserve(msg.segments.size() + path.segments.size());
+  for (const auto& s : path.segments) {
+    ToolSegment seg;
+    seg.start = toPointMsg(s.start);
+    seg.end = toPointMsg(s.end);
+    seg.laser_on = s.laser_on;
+    seg.layer = s.layer;
+    seg.speed = s.speed;
+    msg.segments.push_back(seg);
+  }
+}
+
+ToolPath toToolPathMsg(const laam::ToolPath& path, const std::string& frame, const ros::Time& stamp,
+                       const std::string& kind, int cycle, double layer_height) {
+  ToolPath m;
+  m.header.frame_id = frame;
+  m.header.stamp = stamp;
+  m.kind = kind;
+  m.cycle = cycle;
+  m.layer_height = layer_height;
+  toSegmentsMsg(path, m);
+  return m;
+}
+
+laam::ToolPath fromToolPathMsg(const ToolPath& msg) {
+  laam::ToolPath path;
+  path.segments.reserve(msg.segments.size());
+  for (const auto& s : msg.segments) {
+    laam::ToolSegment seg;
+    seg.start = fromPointMsg(s.start);
+    seg.end = fromPointMsg(s.end);
+    seg.laser_on = s.laser_on;
+    seg.layer = s.layer;
+    seg.speed = s.speed;
+    path.segments.push_back(seg);
+  }
+  return path;
+}
+
+void fillReport(const laam::CorrectionPlan& plan, double cross_section_area, DefectReport& report) {
+  report.points_input = plan.filter_stats.input;
+  report.points_non_finite = plan.filter_stats.non_finite;
+  report.points_filtered = plan.filter_stats.output;
+  report.points_inside = plan.points_inside;
+  report.z_min = plan.z_min;
+  report.z_max = plan.z_max;
+  report.z_mean = plan.z_mean;
+  report.delta_h = plan.delta_h;
+  report.layer_height = plan.layer_height;
+  report.correct = plan.correct;
+  report.correction_layers = plan.layers.size();
+  for (const auto& l : plan.layers) {
+    report.layer_z_ref.push_back(l.z_ref);
+    report.layer_region_area.push_back(l.region_area);
+  }
+  report.cross_section_area = cross_section_area;
+  report.volume_to_fill = plan.volume_below_top;
+  report.volume_above_mean = plan.volume_above_mean;
+  report.time_filter = plan.times.filter;
+  report.time_slice = plan.times.slice;
+  report.time_dbscan = plan.times.dbscan;
+  report.time_hull = plan.times.hull;
+  report.time_region = plan.times.region;
+  report.time_toolpath = plan.times.toolpath;
+  report.time_total = plan.times.total;
+  for (const auto& w : plan.warnings) report.warnings.push_back(w);
+}
+
+laam::CorrectionPlan fromReportMsg(const DefectReport& r, const ToolPath& path) {
+  laam::CorrectionPlan p;
+  p.points_inside = r.points_inside;
+  p.filter_stats.input = r.points_input;
+  p.filter_stats.non_finite = r.points_non_finite;
+  p.filter_stats.output = r.points_filtered;
+  p.z_min = r.z_min;
+  p.z_max = r.z_max;
+  p.z_mean = r.z_mean;
+  p.delta_h = r.delta_h;
+  p.layer_height = r.layer_height;
+  p.correct = r.correct;
+  for (std::size_t k = 0; k < r.correction_layers; ++k) {
+    laam::LayerPlan l;
+    l.index = static_cast<int>(k);
+    if (k < r.layer_z_ref.size()) l.z_ref = r.layer_z_ref[k];
+    if (k < r.layer_region_area.size()) l.region_area = r.layer_region_area[k];
+    p.layers.push_back(l);
+  }
+  p.toolpath = fromToolPathMsg(path);
+  p.volume_below_top = r.volume_to_fill;
+  p.volume_above_mean = r.volume_above_mean;
+  p.times.filter = r.time_filter;
+  p.times.slice = r.time_slice;
+  p.times.dbscan = r.time_dbscan;
+  p.times.hull = r.time_hull;
+  p.times.region = r.time_region;
+  p.times.toolpath = r.time_toolpath;
+  p.times.total = r.time_total;
+  p.warnings = r.warnings;
+  return p;
+}
+
+laam::HeightGrid fromHeightMapMsg(const HeightMap& msg) {
+  laam::HeightGrid g;
+  g.resolution = msg.resolution;
+  g.width = static_cast<int>(msg.width);
+  g.height = static_cast<int>(msg.height);
+  g.origin_x = msg.origin.x;
+  g.origin_y = msg.origin.y;
+  g.z = msg.data;
+  return g;
+}
+
+laam::BuildGoal fromGoalMsg(const BuildPartGoal& goal) {
+  laam::BuildGoal g;
+  g.part_file = goal.part_file;
+  g.layer_height = goal.layer_height;
+  g.cycle_height = goal.cycle_height;
+  g.total_height = goal.total_height;
+  g.correction = goal.correction;
+  g.seed = goal.seed;
+  return g;
+}
+
+BuildPartFeedback toFeedbackMsg(const laam::BuildFeedback& f) {
+  BuildPartFeedback m;
+  m.step = f.step;
+  m.cycle = f.cycle;
+  m.cycles = f.cycles;
+  m.layer = f.layer;
+  m.layers = f.layers;
+  m.delta_h = f.delta_h;
+  m.height = f.height;
+  m.target_height = f.target_height;
+  m.volume_error = f.volume_error;
+  m.progress = f.progress;
+  return m;
+}
+
+laam::PlannerParams toPlannerParams(const CorrectionPlannerConfig& c) {
+  laam::PlannerParams p;
+  p.filter.voxel_size = c.voxel_size;
+  p.filter.outlier_mean_k = c.outlier_mean_k;
+  p.filter.outlier_stddev = c.outlier_stddev;
+  p.dbscan.eps = c.dbscan_eps;
+  p.dbscan.min_pts = c.dbscan_min_pts;
+  p.hull_delta = c.hull_delta;
+  p.hull_core_only = c.hull_core_only;
+  p.boundary_snap = c.boundary_snap;
+  p.edge_margin = c.edge_margin;
+  p.zigzag.dx = c.zigzag_dx;
+  p.zigzag.dy = c.zigzag_dy;
+  p.zigzag.nl = c.zigzag_nl;
+  p.layer_height = c.layer_height;
+  p.print_speed = c.print_speed;
+  p.travel_speed = c.travel_speed;
+  p.min_on_length = c.min_on_length;
+  p.max_layers = c.max_layers;
+  p.region_inset = c.region_inset;
+  p.end_trim = c.end_trim;
+  p.track_stride = c.track_stride;
+  p.alternate_hatch = c.alternate_hatch;
+  return p;
+}
+
+}  // namespace laam_correction

@@ -1,0 +1,56 @@
+// The nodelets' one translation between laam_correction messages and the core's types: tool
+// paths, correction plans <-> DefectReport, height maps, the BuildPart goal and feedback, and
+// the planner's live parameters.
+// Both directions live here so that a field added to a message is added in one place.
+#pragma once
+
+#include <geometry_msgs/Point.h>
+#include <laam_correction/BuildPartAction.h>
+#include <laam_correction/CorrectionPlannerConfig.h>
+#include <laam_correction/DefectReport.h>
+#include <laam_correction/HeightMap.h>
+#include <laam_correction/ToolPath.h>
+#include <ros/time.h>
+
+#include <string>
+
+#include "laam_correction/cell/build_goal.hpp"
+#include "laam_correction/cell/build_progress.hpp"
+#include "laam_correction/planner/correction_planner.hpp"
+#include "laam_correction/planner/toolpath.hpp"
+#include "laam_correction/twin/deposition_twin.hpp"
+
+namespace laam_correction {
+
+/// A point in metres as a geometry_msgs/Point.
+geometry_msgs::Point toPointMsg(const laam::Point3& p);
+/// A geometry_msgs/Point as a point in metres.
+laam::Point3 fromPointMsg(const geometry_msgs::Point& m);
+
+/// Appends the path's segments to msg; header, kind, cycle and layer height are the caller's.
+void toSegmentsMsg(const laam::ToolPath& path, ToolPath& msg);
+/// A whole ToolPath message: the path's segments under the given header fields.
+ToolPath toToolPathMsg(const laam::ToolPath& path, const std::string& frame, const ros::Time& stamp,
+                       const std::string& kind, int cycle, double layer_height);
+/// The segments of a ToolPath message as a core tool path (header and kind dropped).
+laam::ToolPath fromToolPathMsg(const ToolPath& msg);
+
+/// Fills the report's plan fields from a plan (counts, heights, layers, volumes, times) and
+/// appends the plan's warnings after those already in the report; header and cycle are the caller's.
+void fillReport(const laam::CorrectionPlan& plan, double cross_section_area, DefectReport& report);
+/// The plan the planner nodelet made, from its report and tool path, in the core's terms (what
+/// runBuild and the build record use). Per layer only index, z_ref and region_area travel.
+laam::CorrectionPlan fromReportMsg(const DefectReport& report, const ToolPath& path);
+
+/// A HeightMap message as a core height grid (the caller checks data.size() == width * height).
+laam::HeightGrid fromHeightMapMsg(const HeightMap& msg);
+
+/// A BuildPart goal in the core's terms (zeros still mean the defaults; prepareBuild fills them).
+laam::BuildGoal fromGoalMsg(const BuildPartGoal& goal);
+/// The build's progress as BuildPart feedback.
+BuildPartFeedback toFeedbackMsg(const laam::BuildFeedback& f);
+
+/// The planner's dynamic_reconfigure parameters as the core's PlannerParams.
+laam::PlannerParams toPlannerParams(const CorrectionPlannerConfig& c);
+
+}  // namespace laam_correction

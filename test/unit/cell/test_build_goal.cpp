@@ -1,0 +1,164 @@
+// A BuildPart goal made into the runner's spec and the record's info (prepareBuild): defaults,
+// the part's checks and the strategy's, with the texts the action aborts with.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+
+#include "laam_correction/cad/stl_shapes.hpp"
+#include "laam_correction/cell/build_goal.hpp"
+
+using namespace laam;
+
+namespace {
+
+std::string abortText(const BuildGoal& goal, const CellBuildConfig& config = {}, const BuildStrategy& st = {}) {
+  try {
+    prepareBuild(goal, config, st);
+  } catch (const BuildGoalError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(BuildGoal, ZerosTakeTheDefaultsAndTheDefaultBlock) {
+  BuildGoal goal;
+  goal.seed = 4;
+  const PreparedBuild b = prepareBuild(goal, {}, {});
+  EXPECT_DOUBLE_EQ(b.spec.layer_height, 0.0005);
+  EXPECT_DOUBLE_EQ(b.spec.cycle_height, 0.004);
+  EXPECT_NEAR(b.spec.total_height, 0.016, 1e-9);  // the block's height
+  EXPECT_DOUBLE_EQ(b.spec.nominal.layer_height, 0.0005);
+  EXPECT_TRUE(b.spec.correction);
+  EXPECT_EQ(b.info.label, "corrected");
+  EXPECT_EQ(b.info.seed, 4u);
+  EXPECT_NEAR(b.info.total_height, 0.016, 1e-9);
+  EXPECT_NEAR(b.part->max().x() - b.part->min().x(), 0.030, 1e-9);
+  EXPECT_FALSE(b.soup.triangles.empty());
+  ASSERT_TRUE(b.spec.section_at);
+  const auto sec = b.spec.section_at(0.016);  // the top face's outline (slice just below)
+  ASSERT_EQ(sec.size(), 1u);
+  EXPECT_NEAR(area(sec.front()), 0.030 * 0.030, 1e-9);
+  EXPECT_NEAR(b.section["size_m"][0].get<double>(), 0.030, 1e-9);
+  EXPECT_NEAR(b.section["centre_m"][1].get<double>(), 0.0, 1e-9);
+}
+
+TEST(BuildGoal, GoalAndConfigReachTheSpec) {
+  BuildGoal goal;
+  goal.layer_height = 0.0004;
+  goal.cycle_height = 0.0024;
+  goal.total_height = 0.010;
+  goal.correction = false;
+  CellBuildConfig config;
+  config.default_part_size = {0.02, 0.01, 0.012};
+  config.measure_after_correction = false;
+  config.max_cycles = 7;
+  config.planner.edge_margin = 0.0007;
+  config.nominal.print_speed = 0.03;
+  BuildStrategy st;
+  st.hatch_angles_rad = {0.5};
+  st.nominal_edge_inset = 0.001;
+  st.nominal_track_stride = 3;
+  st.correction_rounds = 2;
+  st.final_fill_to_top = true;
+  st.planner.track_stride = 3;
+  st.planner.end_trim = 0.0005;
+  const PreparedBuild b = prepareBuild(goal, config, st);
+  EXPECT_DOUBLE_EQ(b.spec.layer_height, 0.0004);
+  EXPECT_DOUBLE_EQ(b.spec.cycle_height, 0.0024);
+  EXPECT_DOUBLE_EQ(b.spec.total_height, 0.010);
+  EXPECT_FALSE(b.spec.correction);
+  EXPECT_FALSE(b.spec.measure_after_correction);
+  EXPECT_EQ(b.spec.max_cycles, 7);
+  EXPECT_DOUBLE_EQ(b.spec.planner.edge_margin, 0.0007);
+  EXPECT_DOUBLE_EQ(b.spec.nominal.print_speed, 0.03);
+  EXPECT_DOUBLE_EQ(b.spec.nominal.layer_height, 0.0004);
+  EXPECT_EQ(b.spec.nominal.hatch_angles_rad, std::vector<double>{0.5});
+  EXPECT_DOUBLE_EQ(b.spec.nominal.edge_inset, 0.001);
+  EXPECT_EQ(b.spec.nominal.track_stride, 3);
+  EXPECT_EQ(b.spec.correction_rounds, 2);
+  EXPECT_TRUE(b.spec.final_fill_to_top);
+  EXPECT_FALSE(b.spec.final_peaks_below_top);
+  EXPECT_EQ(b.info.label, "open_loop");
+  EXPECT_DOUBLE_EQ(b.info.cycle_height, 0.0024);
+  EXPECT_EQ(b.info.strategy["nominal_track_stride"], 3);
+  EXPECT_EQ(b.info.strategy["correction_rounds"], 2);
+  EXPECT_EQ(b.info.strategy["final_fill_to_top"], true);
+  EXPECT_DOUBLE_EQ(b.info.strategy["nominal_edge_inset_m"].get<double>(), 0.001);
+  EXPECT_EQ(b.info.strategy["planner"]["track_stride"], 3);
+  EXPECT_DOUBLE_EQ(b.info.strategy["planner"]["end_trim_m"].get<double>(), 0.0005);
+  EXPECT_EQ(b.info.strategy["planner"]["alternate_hatch"], false);
+  EXPECT_NEAR(b.section["size_m"][1].get<double>(), 0.01, 1e-9);
+}
+
+TEST(BuildGoal, DefaultHatchAnglesAreTheNominalOnes) {
+  EXPECT_EQ(BuildStrategy().hatch_angles_rad, NominalPathParams().hatch_angles_rad);
+}
+
+TEST(BuildGoal, BadHeightsAreRefused) {
+  BuildGoal goal;
+  goal.layer_height = 0.006;
+  EXPECT_EQ(abortText(goal), "need 0 < layer_height <= 0.005 m and cycle_height >= layer_height");
+  goal.layer_height = 0.0005;
+  goal.cycle_height = 0.0004;
+  EXPECT_EQ(abortText(goal), "need 0 < layer_height <= 0.005 m and cycle_height >= layer_height");
+  goal.cycle_height = 0.0;
+  goal.total_height = 0.017;
+  EXPECT_EQ(abortText(goal), "total_height exceeds the part's height");
+}
+
+TEST(BuildGoal, UnusablePartIsRefused) {
+  BuildGoal goal;
+  goal.part_file = "/nonexistent/part.stl";
+  EXPECT_EQ(abortText(goal).rfind("cannot use the part: ", 0), 0u) << abortText(goal);
+}
+
+TEST(BuildGoal, PartMustStandOnTheSubstrate) {
+  char tmpl[] = "/tmp/laam_build_goal_XXXXXX";
+  const std::string dir = ::mkdtemp(tmpl);
+  TriangleSoup soup = boxMesh(0.01, 0.01, 0.005);
+  for (auto& p : soup.points) p.z() += 0.002;
+  writeStl(dir + "/raised.stl", soup, StlFormat::Binary);
+  BuildGoal goal;
+  goal.part_file = dir + "/raised.stl";
+  CellBuildConfig config;
+  config.part_unit_scale = 1.0;
+  EXPECT_EQ(abortText(goal, config).rfind("the part's bottom must be at z = 0 (the substrate top, workpiece frame); it is at 0.002", 0), 0u)
+      << abortText(goal, config);
+}
+
+TEST(BuildGoal, BadStrategyIsRefused) {
+  const std::string text =
+      "bad build strategy parameters: hatch_angles empty, nominal_track_stride or correction_rounds < 1, "
+      "or nominal_edge_inset outside [0, 0.005) m";
+  BuildStrategy st;
+  st.hatch_angles_rad.clear();
+  EXPECT_EQ(abortText({}, {}, st), text);
+  st = {};
+  st.nominal_track_stride = 0;
+  EXPECT_EQ(abortText({}, {}, st), text);
+  st = {};
+  st.correction_rounds = 0;
+  EXPECT_EQ(abortText({}, {}, st), text);
+  st = {};
+  st.nominal_edge_inset = 0.005;
+  EXPECT_EQ(abortText({}, {}, st), text);
+  st.nominal_edge_inset = -1e-4;
+  EXPECT_EQ(abortText({}, {}, st), text);
+}
+
+TEST(BuildGoal, CellConfigCheck) {
+  CellBuildConfig c;
+  EXPECT_NO_THROW(validateCellBuildConfig(c));
+  c.default_part_size = {0.03, 0.03};
+  EXPECT_THROW(validateCellBuildConfig(c), std::invalid_argument);
+  c.default_part_size = {0.03, 0.0, 0.01};
+  try {
+    validateCellBuildConfig(c);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "CellSupervisor: ~default_part_size must be [sx, sy, sz] > 0 m");
+  }
+}
