@@ -207,7 +207,7 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     }
     if (!failure.empty() || cancelled) {
       clients_->stopRunningProgram();  // make sure nothing is left running with the beam on
-      outcome = progress.partialOutcome(cancelled);
+      outcome = progress.partialOutcome(outcome, cancelled);
     }
     const auto ve = clients_->volumeError(b.part.get(), h, total);
     result.final_height = outcome.final_height;

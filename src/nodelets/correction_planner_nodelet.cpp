@@ -1,4 +1,6 @@
-// CorrectionPlanner nodelet: the paper's steps 1-9 on every assembled scan.
+// CorrectionPlanner nodelet: the paper's steps 1-9 (laam::planCorrection) on every assembled scan.
+// Thin: the report and tool path messages are ros_support/msg_conversions, the markers
+// ros_support/plan_markers.
 //
 // In:  /laam/scan/cloud        sensor_msgs/PointCloud2 in `workpiece` (x, y, z float32, m)
 //      ~nominal_height         std_msgs/Float64, m: height the part should have now (slices the STL)
@@ -29,7 +31,6 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <boost/thread/recursive_mutex.hpp>
-#include <cmath>
 #include <limits>
 #include <memory>
 #include <mutex>

@@ -45,8 +45,10 @@ class BuildProgress {
   double nominalTop() const { return nominal_top_; }
   /// m, the nominal part's height at the end of a cycle, min(i H_n, H_total): the volume error's cap.
   double cycleNominalHeight(int cycle) const;
-  /// The cycles finished so far with their totals, for a build that threw or was cancelled.
-  BuildOutcome partialOutcome(bool cancelled) const;
+  /// For a build that threw or was cancelled: `outcome` (the runner's, default-constructed when
+  /// it threw) with the cycles finished so far, their layers added to its totals and the last
+  /// one's height as the final height.
+  BuildOutcome partialOutcome(BuildOutcome outcome, bool cancelled) const;
 
  private:
   double h_, hn_, total_;

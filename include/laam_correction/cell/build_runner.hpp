@@ -15,24 +15,28 @@
 
 namespace laam {
 
+/// The step of the cycle the runner is in (BuildObserver::on_step).
 enum class BuildStep { Deposit, Scan, Plan, Correct, Measure, Update, Done };
-const char* buildStepName(BuildStep step);  // "deposit", "scan", ...
+/// "deposit", "scan", ... (the BuildPart feedback's step).
+const char* buildStepName(BuildStep step);
 
+/// The cell the runner drives: deposit, scan and (optionally) plan.
 class CellBackend {
  public:
   virtual ~CellBackend() = default;
-  // Runs a tool path (nominal layers or correction layers) with the laser as the segments say.
-  // Throws std::runtime_error on a fault; the backend leaves the laser off when it throws.
+  /// Runs a tool path (nominal layers or correction layers) with the laser as the segments say.
+  /// Throws std::runtime_error on a fault; the backend leaves the laser off when it throws.
   virtual void execute(const ToolPath& path, const std::string& what) = 0;
-  // Scans the part top and returns the surface in the workpiece frame.
+  /// Scans the part top and returns the surface in the workpiece frame.
   virtual Cloud::Ptr scan(int cycle, const std::string& what) = 0;
-  // Plans the correction of one scan (step 3). The default runs laam::planCorrection here; the
-  // ROS cell hands the scan to the CorrectionPlanner nodelet instead (its live-tuned parameters,
-  // markers and report), and returns what it planned.
+  /// Plans the correction of one scan (step 3). The default runs laam::planCorrection here; the
+  /// ROS cell hands the scan to the CorrectionPlanner nodelet instead (its live-tuned parameters,
+  /// markers and report), and returns what it planned.
   virtual CorrectionPlan plan(const Cloud& scan, const PolygonWithHoles& section, const PlannerParams& params,
                               int cycle);
 };
 
+/// What to build and how: heights, the part's sections, the strategy.
 struct BuildSpec {
   // Theoretical cross-section at height z (m): the CAD part sliced there.
   std::function<std::vector<PolygonWithHoles>(double z)> section_at;
@@ -56,6 +60,7 @@ struct BuildSpec {
   int max_cycles = 100;
 };
 
+/// What happened in one build cycle (report.json, summary.json).
 struct CycleRecord {
   int cycle = 0;                  // i, 1-based
   int nominal_layers = 0;         // n_i deposited
@@ -75,6 +80,7 @@ struct CycleRecord {
   CorrectionPlan plan;            // the plan made on this cycle's scan
 };
 
+/// The cycles of a build and its totals.
 struct BuildOutcome {
   std::vector<CycleRecord> cycles;
   int nominal_layers = 0;         // in all cycles
@@ -83,6 +89,7 @@ struct BuildOutcome {
   bool cancelled = false;
 };
 
+/// Callbacks the runner calls as it goes (progress, records, cancel).
 struct BuildObserver {
   // Progress: step, cycle i, layer j within the cycle (1-based, 0 when not depositing), n_i.
   std::function<void(BuildStep, int cycle, int layer, int layers)> on_step;
@@ -90,17 +97,18 @@ struct BuildObserver {
   std::function<bool()> cancelled;  // polled between steps and layers
 };
 
-// Mean and peak-to-valley of the filtered scan inside the cross-section (m).
+/// Mean and peak-to-valley of the filtered scan inside the cross-section (m).
 struct SurfaceStats {
   double mean = 0.0, min = 0.0, max = 0.0;
   std::size_t points = 0;
 };
-// Points within edge_margin (m) of the section's boundary are left out, as in the planner.
+/// The surface statistics of a scan inside the section; points within edge_margin (m) of the
+/// section's boundary are left out, as in the planner.
 SurfaceStats measureSurface(const Cloud& scan, const std::vector<PolygonWithHoles>& section,
                             const FilterParams& filter, double edge_margin = 0.0);
 
-// Runs the build to total_height. Throws std::invalid_argument for a bad spec, and lets the
-// backend's faults through (the cycle records made so far are in the observer's hands).
+/// Runs the build to total_height. Throws std::invalid_argument for a bad spec, and lets the
+/// backend's faults through (the cycle records made so far are in the observer's hands).
 BuildOutcome runBuild(const BuildSpec& spec, CellBackend& cell, const BuildObserver& observer = {});
 
 }  // namespace laam

@@ -42,8 +42,7 @@ void BuildProgress::onCycle(const CycleRecord& rec, std::optional<double> volume
 
 double BuildProgress::cycleNominalHeight(int cycle) const { return std::min(cycle * hn_, total_); }
 
-BuildOutcome BuildProgress::partialOutcome(bool cancelled) const {
-  BuildOutcome outcome;
+BuildOutcome BuildProgress::partialOutcome(BuildOutcome outcome, bool cancelled) const {
   outcome.cycles = cycles_;
   for (const auto& c : cycles_) {
     outcome.nominal_layers += c.nominal_layers;

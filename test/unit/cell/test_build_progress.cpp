@@ -100,15 +100,25 @@ TEST(BuildProgress, CycleNominalHeightIsCapped) {
 
 TEST(BuildProgress, PartialOutcomeSumsTheCyclesDone) {
   BuildProgress p(0.0005, 0.004, 0.016, true);
-  EXPECT_TRUE(p.partialOutcome(false).cycles.empty());
+  EXPECT_TRUE(p.partialOutcome({}, false).cycles.empty());
   p.onCycle(record(1, 8, 0.0038, 2), std::nullopt);
   p.onCycle(record(2, 9, 0.0079, 1), std::nullopt);
-  const BuildOutcome o = p.partialOutcome(true);
+  const BuildOutcome o = p.partialOutcome({}, true);
   ASSERT_EQ(o.cycles.size(), 2u);
   EXPECT_EQ(o.nominal_layers, 17);
   EXPECT_EQ(o.correction_layers, 3);
   EXPECT_DOUBLE_EQ(o.final_height, 0.0079);
   EXPECT_TRUE(o.cancelled);
+  // A runner's outcome (cancelled between steps) keeps its totals; the cycles are added to them.
+  BuildOutcome runner;
+  runner.nominal_layers = 4;
+  runner.correction_layers = 1;
+  runner.final_height = 0.001;
+  const BuildOutcome r = p.partialOutcome(runner, true);
+  EXPECT_EQ(r.cycles.size(), 2u);
+  EXPECT_EQ(r.nominal_layers, 21);
+  EXPECT_EQ(r.correction_layers, 4);
+  EXPECT_DOUBLE_EQ(r.final_height, 0.0079);
 }
 
 TEST(BuildProgress, ResultMessage) {
