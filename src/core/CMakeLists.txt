@@ -28,7 +28,11 @@ set(LAAM_CORE_SENSING
   sensing/hand_eye.cpp)
 set(LAAM_CORE_ABB
   abb/irb4400_kinematics.cpp
+  abb/rapid/rapid_lexicon.cpp
   abb/rapid/rapid_writer.cpp
+  abb/rapid/rapid_writer_data.cpp
+  abb/rapid/rapid_writer_layout.cpp
+  abb/rapid/rapid_writer_emit.cpp
   abb/rapid/rapid_interpreter.cpp
   abb/rapid/program_validator.cpp)
 set(LAAM_CORE_CELL

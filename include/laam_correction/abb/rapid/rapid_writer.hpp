@@ -18,26 +18,29 @@
 #include <string>
 #include <vector>
 
+#include "laam_correction/abb/rapid/rapid_lexicon.hpp"  // isValidRapidIdentifier, formatRapid*
 #include "laam_correction/geometry/geometry_types.hpp"
 #include "laam_correction/planner/toolpath.hpp"
 
 namespace laam {
 
-// One generated RAPID module: `name` is the MODULE name, `text` the complete module source
-// (ASCII, '\n' line ends). Save it as `<name>.mod`.
+/// One generated RAPID module: MODULE name and complete source text.
+// `text` is ASCII with '\n' line ends. Save it as `<name>.mod`.
 struct RapidModule {
   std::string name;
   std::string text;
 };
 
-// A frame: position in metres and orientation as a unit quaternion (Eigen order w,x,y,z; it is
+/// A frame: position (m) and orientation (unit quaternion).
+// Position in metres and orientation as a unit quaternion (Eigen order w,x,y,z; it is
 // written as RAPID [q1,q2,q3,q4] = [w,x,y,z]). The quaternion is normalised on output.
 struct RapidFrame {
   Point3 position = Point3::Zero();                                // m
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // unitless
 };
 
-// RAPID tooldata. The TCP is `head_offset + standoff * z_tool`, i.e. the reference point of the
+/// The RAPID tooldata of the head (laser or scanner).
+// The TCP is `head_offset + standoff * z_tool`, i.e. the reference point of the
 // head (laser nozzle tip, scanner window) in the tool0 (flange) frame, moved by the stand-off
 // along the tool's z axis (beam / optical axis). If the TCP was calibrated directly, put it in
 // head_offset and set standoff to 0. The default head_offset is a PLACEHOLDER: calibrate it.
@@ -52,9 +55,9 @@ struct RapidToolOptions {
   Eigen::Vector3d inertia = Eigen::Vector3d::Zero();                // kg m^2 (ix, iy, iz)
 };
 
-// RAPID wobjdata for the work object carried by the positioner. With ufprog FALSE the user frame
-// is movable and coordinated with mechanical unit `ufmec`; the controller then computes uframe
-// itself (which is why the declaration is PERS).
+/// The RAPID wobjdata of the work object carried by the positioner.
+// With ufprog FALSE the user frame is movable and coordinated with mechanical unit `ufmec`;
+// the controller then computes uframe itself (which is why the declaration is PERS).
 struct RapidWorkObjectOptions {
   std::string name = "wobjLaam";
   bool robhold = false;
@@ -64,7 +67,7 @@ struct RapidWorkObjectOptions {
   RapidFrame oframe;  // m, object frame in the user frame: the ToolPath's workpiece frame
 };
 
-// What every robtarget gets besides its position.
+/// What every robtarget gets besides its position.
 struct RapidTargetOptions {
   // Tool orientation in the work object. Default [q1..q4] = [0,0,1,0]: 180 deg about y, i.e.
   // the tool z axis (beam) points down (-z of the work object) at the part.
@@ -76,7 +79,7 @@ struct RapidTargetOptions {
   std::optional<double> positioner_eax_b;  // rad
 };
 
-// Settings shared by the print and the scan program.
+/// Settings shared by the print and the scan program.
 struct RapidCommonOptions {
   std::string module_name = "LAAM_PRINT";     // first module; further ones get _M002, _M003, ...
   std::string routine_prefix = "laamTrack";   // routines <prefix>_0001, <prefix>_0002, ...
@@ -94,6 +97,7 @@ struct RapidCommonOptions {
   std::size_t max_targets_per_module = 2000;   // robtarget declarations per module
 };
 
+/// Settings of the print program: laser lags and switching, process outputs.
 struct RapidPrintOptions : RapidCommonOptions {
   // Equipment lag of the laser, seconds. 0 -> TriggIO (switch exactly at the path position);
   // non-zero -> TriggEquip with this EquipLag (positive: the output is set this long before the
@@ -115,51 +119,48 @@ struct RapidPrintOptions : RapidCommonOptions {
   //               stops and settles with the laser on), then `SetDO off`. Every track then has
   //               the trapezoidal speed profile and the dwell of laam::MotionProfile, which the
   //               deposition twin was calibrated with (docs/rapid.md).
+  /// How the laser output is switched (see above).
   enum class LaserSwitching { Trigger, FinePoints };
   LaserSwitching laser_switching = LaserSwitching::Trigger;
   double fine_point_dwell = 0.025;  // s, FinePoints: WaitTime with the laser on before each track
 };
 
-// One straight scan pass of the sensor TCP, workpiece frame, metres.
+/// One straight scan pass of the sensor TCP, workpiece frame, metres.
 struct ScanPass {
   Point3 start = Point3::Zero();
   Point3 end = Point3::Zero();
 };
 
+/// Settings of the scan program.
 struct RapidScanOptions : RapidCommonOptions {
-  RapidScanOptions();                            // scan defaults (module, routines, tool name)
+  /// Scan defaults: module LAAM_SCAN, routines laamScan_*, tool tLaamScanner, stand-off 0.
+  RapidScanOptions();
   double scan_speed = 0.02;                      // m/s along every pass
   std::string scan_trigger_output = "doScanTrigger";  // 1 during a pass, 0 otherwise
 };
 
-// Print program: main() in the first module, track routines in that and further modules.
+/// Print program: main() in the first module, track routines in that and further modules.
 // Laser-on segments move at their own speed; see docs/rapid.md. Throws std::invalid_argument.
 std::vector<RapidModule> generateRapidPrintProgram(const ToolPath& path,
                                                    const RapidPrintOptions& options = {});
 
-// Scan program: sweeps the sensor over `passes` in order at scan_speed, scan trigger on during
+/// Scan program: the sensor sweeps every pass at scan_speed with the scan trigger on.
+// Sweeps the sensor over `passes` in order at scan_speed, scan trigger on during
 // each pass, laser off throughout. Throws std::invalid_argument.
 std::vector<RapidModule> generateRapidScanProgram(const std::vector<ScanPass>& passes,
                                                   const RapidScanOptions& options = {});
 
-// IRC5 program file (.pgf, XML) listing `<name>.mod` of every module in order: loading it on the
+/// IRC5 program file (.pgf, XML) that loads every module at once.
+// Lists `<name>.mod` of every module in order: loading it on the
 // FlexPendant / in RobotStudio ("Load program") loads all modules into the task at once.
 std::string makeRapidProgramFile(const std::vector<RapidModule>& modules);
 
+/// Writes the modules and the program file to a directory; returns the written paths.
 // Writes every module to `<directory>/<name>.mod` and the program file to
 // `<directory>/<program_name>.pgf`; returns the written paths (program file last). The
 // directory must exist. Throws std::invalid_argument (bad name) or std::runtime_error (I/O).
 std::vector<std::string> writeRapidProgram(const std::vector<RapidModule>& modules,
                                            const std::string& directory,
                                            const std::string& program_name);
-
-// RAPID rules, exposed for callers and tests.
-// Identifier: 1..32 characters, a letter first, then letters, digits or '_', not a reserved word.
-bool isValidRapidIdentifier(const std::string& name);
-// Fixed-point decimal text, '.' separator, no exponent, independent of the C/C++ locale,
-// rounded half away from zero; never "-0.000". Throws std::invalid_argument if not finite.
-std::string formatRapidFixed(double value, int decimals);
-// Metres -> millimetres text with 3 decimals (rounded to the nearest micrometre): 0.0125 -> "12.500".
-std::string formatRapidMillimetres(double metres);
 
 }  // namespace laam
