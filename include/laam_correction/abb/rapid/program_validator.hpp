@@ -22,6 +22,7 @@
 
 namespace laam {
 
+/// Limits a program request must respect (work envelope, speeds, size).
 struct ProgramLimits {
   Point3 envelope_min = Point3(-0.25, -0.25, -0.01);  // m, workpiece frame
   Point3 envelope_max = Point3(0.25, 0.25, 0.30);     // m, workpiece frame
@@ -31,31 +32,34 @@ struct ProgramLimits {
   std::size_t max_segments = 100000;   // segments in one request
 };
 
+/// Outcome of a check: ok, or the first violation as one sentence.
 struct ValidationResult {
   bool ok = true;
   std::string reason;  // empty when ok
+  /// True when ok.
   explicit operator bool() const { return ok; }
 };
 
-// Throws std::invalid_argument if the limits themselves are inconsistent (min > max, NaN, ...).
+/// Throws std::invalid_argument if the limits themselves are inconsistent (min > max, NaN, ...).
 void checkProgramLimits(const ProgramLimits& limits);
 
-// A print tool path: envelope, speeds, non-empty, at least one laser-on segment.
+/// A print tool path: envelope, speeds, non-empty, at least one laser-on segment.
 ValidationResult validatePrintPath(const ToolPath& path, const ProgramLimits& limits);
-// Scan passes: envelope, scan speed, no laser at all (`path` segments are the passes).
+/// Scan passes: envelope, scan speed, no laser at all (`path` segments are the passes).
 ValidationResult validateScanPath(const ToolPath& path, double scan_speed,
                                   const ProgramLimits& limits);
-// The approach / retract points the generator adds (approach_height / retract_height above the
-// first / last target) must be inside the envelope too.
+/// The approach / retract points the generator adds must be inside the envelope too.
+// They lie approach_height / retract_height above the first / last target.
 ValidationResult validateApproachRetract(const ToolPath& path, double approach_height,
                                          double retract_height, const ProgramLimits& limits);
 
-// Number of deposition tracks the RAPID writer makes of `path` (docs/rapid.md: maximal runs of
+/// Number of deposition tracks the RAPID writer makes of `path`.
+// docs/rapid.md: maximal runs of
 // laser-on moves; a laser-off segment, even a dropped zero-length one, or a gap of 1 um or more
 // starts a new track).
 std::size_t countDepositionTracks(const ToolPath& path);
 
-// Checks the generated modules against the path.
+/// Checks the laser switching of the generated modules against the path.
 // Trigger: laser switched on `expected_tracks` times by TriggL ... trLaserOn, off as often by
 // trLaserOff, never by SetDO <laser_output>, 1.
 // FinePoints: `SetDO <laser_output>, 1` exactly `expected_tracks` times, never a laser trigger;

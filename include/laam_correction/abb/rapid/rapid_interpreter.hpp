@@ -16,6 +16,11 @@
 // fire at their path distance (TriggIO) or lead it by the equipment lag (TriggEquip).
 //
 // Units: the API is SI (m, s, rad); RAPID data stay in RAPID units (mm, deg) internally.
+//
+// Sources (src/core/abb/rapid/): rapid_lexer, rapid_types (types, signatures, predefined
+// data), rapid_parser, rapid_checker (static checks, RapidProgram), rapid_task (execution),
+// rapid_motion (motion queue and path profile); shared internals in interpreter_internal.hpp,
+// reserved words and constants in rapid_lexicon.hpp.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -34,13 +39,17 @@
 namespace laam {
 namespace rapid {
 
-// A module (or the program) that cannot be loaded / linked. `line` is 1-based, 0 if the
-// error has no line (e.g. "no main routine").
+/// A module (or the program) that cannot be loaded / linked, or an execution error.
+// `line` is 1-based, 0 if the error has no line (e.g. "no main routine").
 class RapidError : public std::runtime_error {
  public:
+  /// what() is "<module or RAPID>[ line N]: <reason>".
   RapidError(std::string module, int line, const std::string& reason);
+  /// Module name ("" if none).
   const std::string& module() const { return module_; }
+  /// 1-based line, 0 if none.
   int line() const { return line_; }
+  /// The reason without module and line.
   const std::string& reason() const { return reason_; }
 
  private:
@@ -49,8 +58,9 @@ class RapidError : public std::runtime_error {
   std::string reason_;
 };
 
-// A RAPID value: num, bool, string or an aggregate [..] of values.
+/// A RAPID value: num, bool, string or an aggregate [..] of values.
 struct Value {
+  /// Which member holds the value.
   enum class Kind { Num, Bool, String, Aggregate };
   Kind kind = Kind::Num;
   double num = 0.0;
@@ -58,15 +68,21 @@ struct Value {
   std::string str;
   std::vector<Value> items;
 
+  /// A num value.
   static Value ofNum(double v);
+  /// A bool value.
   static Value ofBool(bool v);
+  /// A string value.
   static Value ofString(std::string s);
 };
 
 struct Expr;
+/// Shared, immutable expression node.
 using ExprPtr = std::shared_ptr<const Expr>;
 
+/// An expression of the syntax tree.
 struct Expr {
+  /// Node kind: literal, data name, [..], operator or function call.
   enum class Kind { Literal, Name, Aggregate, Unary, Binary, Call };
   Kind kind = Kind::Literal;
   Value literal;
@@ -75,7 +91,8 @@ struct Expr {
   int line = 0;
 };
 
-// One argument of an instruction: positional (`name` empty), a switch (\Start) or an
+/// One argument of an instruction.
+// Positional (`name` empty), a switch (\Start) or an
 // optional argument with a value (\WObj:=wobj).
 struct Argument {
   std::string name;
@@ -83,7 +100,9 @@ struct Argument {
   int line = 0;
 };
 
+/// One statement of a routine body.
 struct Statement {
+  /// Instruction / procedure call, assignment or control flow.
   enum class Kind { Call, Assign, If, For, While, Return };
   Kind kind = Kind::Call;
   std::string name;  // instruction, procedure, or assigned variable
@@ -96,7 +115,9 @@ struct Statement {
   int line = 0;
 };
 
+/// A data declaration (CONST / VAR / PERS) of a module.
 struct DataDecl {
+  /// RAPID storage class.
   enum class Storage { Const, Var, Pers };
   Storage storage = Storage::Var;
   bool local = false;
@@ -105,6 +126,7 @@ struct DataDecl {
   int line = 0;
 };
 
+/// A PROC of a module.
 struct Routine {
   bool local = false;
   std::string name;
@@ -113,6 +135,7 @@ struct Routine {
   int end_line = 0;
 };
 
+/// A parsed module: attributes, data declarations, routines.
 struct Module {
   std::string name;
   std::vector<std::string> attributes;  // SYSMODULE, NOSTEPIN, ...
@@ -120,25 +143,28 @@ struct Module {
   std::vector<Routine> routines;
 };
 
-// Parse one module; throws RapidError(line, reason). `file_name` (may be empty) only
-// labels errors.
+/// Parse one module; throws RapidError(line, reason).
+// `file_name` (may be empty) only labels errors.
 Module parseModule(const std::string& text, const std::string& file_name = "");
 
-// The modules loaded in a task (T_ROB1).
+/// The modules loaded in a task (T_ROB1).
 class RapidProgram {
  public:
-  // `signals`: the digital outputs of the I/O system (instructions naming others are refused).
+  /// `signals`: the digital outputs of the I/O system (instructions naming others are refused).
   explicit RapidProgram(std::vector<std::string> signals = {});
+  /// The digital outputs of the I/O system.
   const std::vector<std::string>& signals() const { return signals_; }
-  // Parse and add a module. A module of the same name is replaced only if `replace`.
-  // Returns the module name. Throws RapidError.
+  /// Parse and add a module; returns its name. Throws RapidError.
+  // A module of the same name is replaced only if `replace`.
   std::string loadModule(const std::string& text, const std::string& file_name, bool replace);
-  // Throws RapidError if not loaded.
+  /// Remove a module; throws RapidError if not loaded.
   void unloadModule(const std::string& name);
+  /// Names of the loaded modules, in load order.
   std::vector<std::string> moduleNames() const;
+  /// The loaded modules, in load order.
   const std::vector<Module>& modules() const { return modules_; }
-  // Resolve every reference across modules and type-check every instruction; needs a
-  // global PROC main. Throws RapidError naming the module and line.
+  /// Resolve every reference across modules and type-check every instruction.
+  // Needs a global PROC main. Throws RapidError naming the module and line.
   void link() const;
 
  private:
@@ -147,7 +173,7 @@ class RapidProgram {
   std::vector<Module> modules_;
 };
 
-// Controller / cell model used by the interpreter.
+/// Controller / cell model used by the interpreter.
 struct MotionConfig {
   double tcp_acceleration = 1.0;       // m/s^2, path acceleration of MoveL / TriggL
   double joint_ramp_time = 0.15;       // s, acceleration time of MoveJ / MoveAbsJ profiles
@@ -158,7 +184,7 @@ struct MotionConfig {
   Irb4400Joints initial_joints = {0.0, 0.0, 0.0, 0.0, 0.5235988, 0.0};          // rad
 };
 
-// A change of a digital output.
+/// A change of a digital output.
 struct IoEvent {
   double time = 0.0;  // s, controller clock
   std::string signal;
@@ -166,54 +192,70 @@ struct IoEvent {
   Eigen::Vector3d tcp_in_wobj = Eigen::Vector3d::Zero();  // m, active TCP in the active work object
 };
 
-// Executes a linked program. Not thread-safe: the caller serialises calls.
+/// Executes a linked program on a controller clock. Not thread-safe: the caller serialises calls.
 class RapidTask {
  public:
+  /// Program execution state.
   enum class State { Stopped, Running };
 
+  /// A task with the cell model `config` and the digital outputs `signals` (all 0).
   RapidTask(MotionConfig config, std::vector<std::string> signals);
   ~RapidTask();
   RapidTask(const RapidTask&) = delete;
   RapidTask& operator=(const RapidTask&) = delete;
 
-  // Program pointer to main: links `program` (throws RapidError) and snapshots it.
+  /// Program pointer to main: links `program` (throws RapidError) and snapshots it.
   // Clears the motion queue (the robot stays where it is) and re-initialises VAR data.
   void resetProgramPointer(const RapidProgram& program);
+  /// True once resetProgramPointer succeeded and until the program ends or fails.
   bool hasProgramPointer() const { return frames_ready_; }
-  // Drop the program pointer and pending motion (e.g. after a module was unloaded).
+  /// Drop the program pointer and pending motion (e.g. after a module was unloaded).
   void clearProgramPointer();
-  // Start / continue from the program pointer. Throws std::logic_error without one.
+  /// Start / continue from the program pointer. Throws std::logic_error without one.
   void start();
-  // Ramp the motion down on the path, then stop (continuable with start()).
+  /// Ramp the motion down on the path, then stop (continuable with start()).
   void stop();
-  // Immediate stop (emergency stop): no ramp, motion and program stopped, program pointer kept.
+  /// Immediate stop (emergency stop): no ramp, motion and program stopped, program pointer kept.
   void emergencyStop();
-  // Advance the controller clock by dt seconds.
+  /// Advance the controller clock by dt seconds.
   void step(double dt);
 
+  /// Running or stopped.
   State state() const { return state_; }
+  /// True while a stop() ramps the motion down.
   bool stopping() const { return stop_requested_; }
+  /// Controller clock, s.
   double time() const { return time_; }
+  /// Robot joint angles, rad.
   const Irb4400Joints& joints() const { return joints_; }
-  const std::array<double, 2>& positionerJoints() const { return positioner_; }  // rad
-  // Active TCP pose in world (m) and in the active work object.
+  /// Positioner axes (STN1), rad.
+  const std::array<double, 2>& positionerJoints() const { return positioner_; }
+  /// Active TCP pose in world (m).
   Eigen::Isometry3d tcpInWorld() const;
+  /// Active TCP pose in the active work object (m).
   Eigen::Isometry3d tcpInWobj() const;
-  // URDF tool0 pose in base_link.
+  /// URDF tool0 pose in base_link.
   Eigen::Isometry3d flangePose() const { return irb4400Forward(joints_); }
 
-  int output(const std::string& signal) const;              // -1 if unknown
-  bool setOutput(const std::string& signal, int value);     // false if unknown
+  /// Value of a digital output (case-insensitive name), -1 if unknown.
+  int output(const std::string& signal) const;
+  /// Set a digital output; false if unknown.
+  bool setOutput(const std::string& signal, int value);
+  /// All digital outputs by configured name.
   const std::map<std::string, int>& outputs() const { return outputs_; }
 
-  // Program pointer: module, routine, line of the current statement ("" if none).
+  /// Program pointer: module of the current statement ("" if none).
   std::string pointerModule() const;
+  /// Program pointer: routine of the current statement ("" if none).
   std::string pointerRoutine() const;
+  /// Program pointer: line of the current statement (0 if none).
   int pointerLine() const;
 
-  // Called on every output change and on an execution error (program stops).
+  /// Called on every output change.
   std::function<void(const IoEvent&)> on_io;
+  /// Called on an execution error (the program stops and loses its pointer).
   std::function<void(int line, const std::string& module, const std::string& reason)> on_error;
+  /// Called when main returns and the motion queue is empty.
   std::function<void()> on_program_end;
 
  private:

@@ -7,10 +7,15 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "laam_correction/abb/rapid/rapid_lexicon.hpp"
+
 namespace laam {
 namespace {
 
-constexpr double kMinMoveLength = 1e-6;  // m, as the RAPID writer: shorter moves are dropped
+// The writer drops moves shorter than this and uses these trigger names (one lexicon for both).
+using rapid::kMinMoveLength;
+const std::string kOn = rapid::kLaserOnTrigger;
+const std::string kOff = rapid::kLaserOffTrigger;
 
 ValidationResult reject(const std::string& reason) { return {false, reason}; }
 
@@ -170,7 +175,7 @@ ValidationResult validateFinePointSwitching(const std::vector<RapidModule>& modu
   const auto flags = std::regex::ECMAScript | std::regex::icase;
   const std::regex set_on("^SetDO\\s+" + laser_output + "\\s*,\\s*1\\s*;", flags);
   const std::regex set_off("^SetDO\\s+" + laser_output + "\\s*,\\s*0\\s*;", flags);
-  const std::regex trigger("\\btrLaser(On|Off)\\b|\\\\DOp\\s*:=\\s*" + laser_output + "\\b", flags);
+  const std::regex trigger("\\b(" + kOn + "|" + kOff + ")\\b|\\\\DOp\\s*:=\\s*" + laser_output + "\\b", flags);
   const std::regex wait("^WaitTime\\s+[0-9.]+\\s*;", flags);
   const std::regex motion("^(MoveL|MoveJ|MoveAbsJ|MoveC|TriggL|TriggJ|TriggC)\\s", flags);
   const std::regex linear("^MoveL\\s", flags);
@@ -232,10 +237,10 @@ ValidationResult validateRapidLaserSwitching(const std::vector<RapidModule>& mod
   // writer puts every statement on one line).
   const auto flags = std::regex::ECMAScript | std::regex::icase;
   const std::regex set_on("\\bSetDO\\s+" + laser_output + "\\s*,\\s*1\\s*;", flags);
-  const std::regex on("^\\s*TriggL\\b.*\\btrLaserOn\\b", flags);
-  const std::regex off("^\\s*TriggL\\b.*\\btrLaserOff\\b", flags);
-  const std::regex any_setup("^\\s*Trigg(IO|Equip)\\s+trLaserOn\\b", flags);
-  const std::regex good_setup("^\\s*Trigg(IO|Equip)\\s+trLaserOn\\b.*\\\\DOp\\s*:=\\s*" +
+  const std::regex on("^\\s*TriggL\\b.*\\b" + kOn + "\\b", flags);
+  const std::regex off("^\\s*TriggL\\b.*\\b" + kOff + "\\b", flags);
+  const std::regex any_setup("^\\s*Trigg(IO|Equip)\\s+" + kOn + "\\b", flags);
+  const std::regex good_setup("^\\s*Trigg(IO|Equip)\\s+" + kOn + "\\b.*\\\\DOp\\s*:=\\s*" +
                                   laser_output + "\\s*,\\s*1\\s*;",
                               flags);
   std::size_t n_on = 0, n_off = 0;
@@ -245,7 +250,7 @@ ValidationResult validateRapidLaserSwitching(const std::vector<RapidModule>& mod
       if (std::regex_search(line, set_on))
         return reject(where + " sets " + laser_output + " on outside a path trigger");
       if (std::regex_search(line, any_setup) && !std::regex_search(line, good_setup))
-        return reject(where + " has a trLaserOn set-up that does not switch " + laser_output + " on");
+        return reject(where + " has a " + kOn + " set-up that does not switch " + laser_output + " on");
       if (std::regex_search(line, on)) ++n_on;
       if (std::regex_search(line, off)) ++n_off;
     }
