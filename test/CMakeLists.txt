@@ -52,7 +52,9 @@ laam_add_gtest(test_core LIBS laam_core SOURCES
   unit/cell/test_build_cycle.cpp
   unit/cell/test_build_runner.cpp
   unit/io/test_io.cpp
-  unit/abb/rapid/test_rapid_writer.cpp)
+  unit/abb/rapid/test_rapid_writer.cpp
+  unit/abb/rapid/test_rapid_writer_rules.cpp
+  unit/abb/rapid/rapid_writer_checks.cpp)
 laam_add_gtest(test_real_scan SOURCES unit/planner/test_real_scan.cpp LIBS laam_core)
 laam_add_gtest(test_plan_correction_cli SOURCES unit/planner/test_plan_correction_cli.cpp LIBS laam_core)
 add_dependencies(test_plan_correction_cli plan_correction)
