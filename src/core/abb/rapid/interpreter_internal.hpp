@@ -109,6 +109,22 @@ struct RapidTask::Motion {
   // progress
   double s = 0, v = 0, settle = -1;
   bool started = false;
+
+  // Interpolation at path parameter u in [0, 1] (the slice end and a trigger position share it).
+  std::array<double, 2> positionerAt(double u) const {
+    return {pos_start[0] + u * (pos_end[0] - pos_start[0]), pos_start[1] + u * (pos_end[1] - pos_start[1])};
+  }
+  Irb4400Joints jointsAt(double u) const {  // Joint motions
+    Irb4400Joints q;
+    for (int k = 0; k < 6; ++k) q[k] = q_start[k] + u * (q_end[k] - q_start[k]);
+    return q;
+  }
+  Eigen::Isometry3d objectPoseAt(double u) const {  // Linear motions: TCP in the object frame
+    Eigen::Isometry3d obj = Eigen::Isometry3d::Identity();
+    obj.translation() = start_obj.translation() + u * (end_obj.translation() - start_obj.translation());
+    obj.linear() = Eigen::Quaterniond(start_obj.linear()).slerp(u, Eigen::Quaterniond(end_obj.linear())).toRotationMatrix();
+    return obj;
+  }
 };
 
 }  // namespace rapid

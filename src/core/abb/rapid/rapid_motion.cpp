@@ -239,15 +239,12 @@ void RapidTask::advanceMotion(double dt) {
     left -= used;
     // Pose at the new path position.
     const double u = m.length > 0 ? std::min(1.0, m.s / m.length) : 1.0;
-    std::array<double, 2> p{m.pos_start[0] + u * (m.pos_end[0] - m.pos_start[0]), m.pos_start[1] + u * (m.pos_end[1] - m.pos_start[1])};
+    std::array<double, 2> p = m.positionerAt(u);
     Irb4400Joints q;
     if (m.type == Motion::Type::Joint) {
-      for (int k = 0; k < 6; ++k) q[k] = m.q_start[k] + u * (m.q_end[k] - m.q_start[k]);
+      q = m.jointsAt(u);
     } else {
-      Eigen::Isometry3d obj = Eigen::Isometry3d::Identity();
-      obj.translation() = m.start_obj.translation() + u * (m.end_obj.translation() - m.start_obj.translation());
-      obj.linear() = Eigen::Quaterniond(m.start_obj.linear()).slerp(u, Eigen::Quaterniond(m.end_obj.linear())).toRotationMatrix();
-      const Eigen::Isometry3d flange = wobjFrame(m.wobj, p) * obj * m.tool.inverse() * rapidTool0InUrdfTool0().inverse();
+      const Eigen::Isometry3d flange = wobjFrame(m.wobj, p) * m.objectPoseAt(u) * m.tool.inverse() * rapidTool0InUrdfTool0().inverse();
       const Irb4400IkResult ik = irb4400Inverse(flange, joints_);
       if (!ik.ok) { fail(m.line, "50050 Position outside reach on the path: " + ik.reason); return; }
       q = ik.joints;
@@ -269,14 +266,11 @@ void RapidTask::advanceMotion(double dt) {
       if (!due) continue;
       if (tr.lag <= 0 && tr.s_fire > s_prev && tr.s_fire < m.s && m.length > 0) {
         const double uf = tr.s_fire / m.length;
-        const std::array<double, 2> pe{m.pos_start[0] + uf * (m.pos_end[0] - m.pos_start[0]), m.pos_start[1] + uf * (m.pos_end[1] - m.pos_start[1])};
+        const std::array<double, 2> pe = m.positionerAt(uf);
         if (m.type == Motion::Type::Joint) {
-          for (int k = 0; k < 6; ++k) joints_[k] = m.q_start[k] + uf * (m.q_end[k] - m.q_start[k]);
+          joints_ = m.jointsAt(uf);
         } else {
-          Eigen::Isometry3d obj = Eigen::Isometry3d::Identity();
-          obj.translation() = m.start_obj.translation() + uf * (m.end_obj.translation() - m.start_obj.translation());
-          obj.linear() = Eigen::Quaterniond(m.start_obj.linear()).slerp(uf, Eigen::Quaterniond(m.end_obj.linear())).toRotationMatrix();
-          const Irb4400IkResult ik = irb4400Inverse(wobjFrame(m.wobj, pe) * obj * m.tool.inverse() * rapidTool0InUrdfTool0().inverse(), joints_);
+          const Irb4400IkResult ik = irb4400Inverse(wobjFrame(m.wobj, pe) * m.objectPoseAt(uf) * m.tool.inverse() * rapidTool0InUrdfTool0().inverse(), joints_);
           if (ik.ok) joints_ = ik.joints;
         }
         positioner_ = pe;
