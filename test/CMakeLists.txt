@@ -72,7 +72,7 @@ laam_add_gtest(test_irb4400_kinematics SOURCES unit/abb/test_irb4400_kinematics.
   LIBS laam_core ${catkin_LIBRARIES})  # KDL as the reference, in the test only
 target_include_directories(test_irb4400_kinematics PRIVATE ${catkin_INCLUDE_DIRS})
 laam_add_gtest(test_rws_client SOURCES unit/abb/test_rws_client.cpp
-  LIBS laam_abb PkgConfig::CPP_HTTPLIB OpenSSL::Crypto Threads::Threads)
+  LIBS laam_abb laam_digest_auth PkgConfig::CPP_HTTPLIB Threads::Threads)
 laam_add_gtest(test_egm_receiver SOURCES unit/abb/test_egm_receiver.cpp LIBS laam_abb)
 laam_add_gtest(test_rapid_interpreter SOURCES unit/abb/rapid/test_rapid_interpreter.cpp LIBS laam_core)
 laam_add_gtest(test_program_validator SOURCES unit/abb/rapid/test_program_validator.cpp LIBS laam_core)
@@ -96,7 +96,7 @@ target_include_directories(test_urdf_kinematics PRIVATE ${catkin_INCLUDE_DIRS})
 # ---------------------------------------------------------------------------
 # The scripted fake IRC5 (RWS 1.0 + EGM) as a process, and the bridge against it.
 add_executable(fake_abb_controller support/fake_abb_controller_main.cpp)
-target_link_libraries(fake_abb_controller laam_egm_proto PkgConfig::CPP_HTTPLIB OpenSSL::Crypto
+target_link_libraries(fake_abb_controller laam_digest_auth laam_egm_proto PkgConfig::CPP_HTTPLIB
   Threads::Threads)
 laam_add_rostest_gtest(test_rapid_bridge integration/rapid_bridge.test
   SOURCES integration/test_rapid_bridge.cpp LIBS laam_abb DEPENDS fake_abb_controller)

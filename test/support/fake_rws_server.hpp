@@ -1,21 +1,21 @@
 // A tiny stand-in for an IRC5's RWS 1.0 HTTP side, for the bridge's unit tests: cpp-httplib on
 // 127.0.0.1 (ephemeral port) with a real digest challenge (realm validusers@robapi.abb, MD5,
-// qop=auth, checked against the user's password), session cookies -http-session- and ABBCX, and
-// a record of every request. What each resource answers is up to the test (`handler`).
+// qop=auth, checked against the user's password by the emulator's digest code,
+// include/laam_correction/emulator/digest_auth.hpp), session cookies -http-session- and ABBCX, and a record of every
+// request. What each resource answers is up to the test (`handler`).
 #pragma once
 
 #include <httplib.h>
-#include <openssl/evp.h>
 
 #include <atomic>
 #include <functional>
-#include <map>
 #include <mutex>
-#include <regex>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "laam_correction/emulator/digest_auth.hpp"
 
 namespace laam_test {
 
@@ -28,19 +28,6 @@ struct RecordedRequest {
   std::string cookie;
   bool authenticated = false;  // passed digest or session cookie
 };
-
-inline std::string md5Hex(const std::string& text) {
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned int length = 0;
-  EVP_Digest(text.data(), text.size(), digest, &length, EVP_md5(), nullptr);
-  static const char* hex = "0123456789abcdef";
-  std::string out;
-  for (unsigned int i = 0; i < length; ++i) {
-    out += hex[digest[i] >> 4];
-    out += hex[digest[i] & 15];
-  }
-  return out;
-}
 
 class FakeRwsServer {
  public:
@@ -93,7 +80,7 @@ class FakeRwsServer {
     std::lock_guard<std::mutex> lock(mutex_);
     requests_.clear();
   }
-  static constexpr const char* kRealm = "validusers@robapi.abb";
+  static constexpr const char* kRealm = laam::emu::kRwsRealm;
   // A controller restart: new nonce and session ids, old sessions are no longer valid.
   void restartSession() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -104,22 +91,9 @@ class FakeRwsServer {
 
  private:
   bool digestValid(const httplib::Request& req, const std::string& nonce) const {
-    const std::string auth = req.get_header_value("Authorization");
-    if (auth.rfind("Digest ", 0) != 0) return false;
-    std::map<std::string, std::string> p;
-    static const std::regex param(R"re((\w+)=(?:"([^"]*)"|([^,\s]*)))re");
-    for (auto it = std::sregex_iterator(auth.begin() + 7, auth.end(), param);
-         it != std::sregex_iterator(); ++it)
-      p[(*it)[1]] = (*it)[2].matched ? (*it)[2].str() : (*it)[3].str();
-    if (p["username"] != user_ || p["realm"] != kRealm || p["nonce"] != nonce) return false;
-    if (p["uri"] != req.target) return false;
-    const std::string ha1 = md5Hex(user_ + ":" + kRealm + ":" + password_);
-    const std::string ha2 = md5Hex(req.method + ":" + p["uri"]);
-    const std::string expected =
-        p["qop"].empty() ? md5Hex(ha1 + ":" + nonce + ":" + ha2)
-                         : md5Hex(ha1 + ":" + nonce + ":" + p["nc"] + ":" + p["cnonce"] + ":" +
-                                  p["qop"] + ":" + ha2);
-    return p["response"] == expected;
+    const laam::emu::DigestCheck check =
+        laam::emu::checkDigest(req.get_header_value("Authorization"), req.method, user_, password_);
+    return check.valid && check.nonce == nonce && check.uri == req.target;
   }
 
   bool sessionValid(const httplib::Request& req, const std::string& session, const std::string& abbcx) const {
@@ -154,8 +128,7 @@ class FakeRwsServer {
     }
     if (!r.authenticated) {
       res.status = 401;
-      res.set_header("WWW-Authenticate", std::string("Digest realm=\"") + kRealm + "\", qop=\"auth\", nonce=\"" +
-                                             nonce + "\", opaque=\"799d5\", algorithm=MD5");
+      res.set_header("WWW-Authenticate", laam::emu::digestChallenge(nonce, "799d5"));
       res.set_content("<html><body>401 Unauthorized</body></html>", "text/html");
       return;
     }

@@ -1,5 +1,8 @@
 // ABB IRC5 controller emulator: RWS 1.0 over HTTP (cpp-httplib) and EGM over UDP (protobuf),
 // executing RAPID with laam::rapid::RapidTask. ROS-free. See docs/controller_emulator.md.
+// Sources by concern (src/emulator/): controller_emulator.cpp (state, event log, clock,
+// lifecycle), rws_resources.cpp (authentication, sessions, resources), rws_reply.cpp (reply
+// shapes), egm_stream.cpp (EgmRobot stream); digest_auth.hpp is the shared digest code.
 #pragma once
 
 #include <atomic>
@@ -22,6 +25,7 @@ struct Response;
 namespace laam {
 namespace emu {
 
+/// What the emulated controller is and does: network, credentials, clock, fault options, motion.
 struct EmulatorOptions {
   std::string bind_address = "127.0.0.1";  // loopback only unless told otherwise
   int port = 80;                           // 0: ephemeral (see ControllerEmulator::port())
@@ -43,6 +47,7 @@ struct EmulatorOptions {
   rapid::MotionConfig motion;
 };
 
+/// One entry of the emulator's event log (/rw/elog/0).
 struct ElogMessage {
   int sequence = 0;
   int msgtype = 1;  // 1 information, 2 warning, 3 error
@@ -50,25 +55,33 @@ struct ElogMessage {
   std::string title, description, timestamp;
 };
 
+/// The emulated IRC5: an RWS 1.0 HTTP server, a RAPID task on a controller clock and an EGM stream.
 class ControllerEmulator {
  public:
+  /// Sets up the controller (motors on or off as `options` say); nothing runs before start().
   explicit ControllerEmulator(EmulatorOptions options);
+  /// Stops the server and the clock (stop()).
   ~ControllerEmulator();
   ControllerEmulator(const ControllerEmulator&) = delete;
   ControllerEmulator& operator=(const ControllerEmulator&) = delete;
 
-  // Binds the HTTP port, starts the server and the controller clock; returns the bound port.
-  // Throws std::runtime_error if the port cannot be bound.
+  /// Binds the HTTP port, starts the server and the controller clock; returns the bound port.
+  /// Throws std::runtime_error if the port cannot be bound.
   int start();
-  void stop();  // idempotent
+  /// Stops the HTTP server, the clock and the EGM stream; idempotent.
+  void stop();
+  /// The bound HTTP port (after start()).
   int port() const { return port_; }
+  /// True once the --drop-connection-after fault has silenced HTTP and EGM.
   bool connectionDropped() const { return dropped_; }
 
-  // Controller clock: seconds since start() (controller time).
+  /// Controller clock: seconds since start() (controller time).
   double controllerTime() const;
+  /// The event log, oldest first.
   std::vector<ElogMessage> eventLog() const;
+  /// Current value (0 / 1) of a digital output.
   int output(const std::string& signal) const;
-  // Every digital-output change since start() (program, RWS or fault), oldest first.
+  /// Every digital-output change since start() (program, RWS or fault), oldest first.
   std::vector<rapid::IoEvent> ioEvents() const;
 
  private:
@@ -77,10 +90,12 @@ class ControllerEmulator {
   };
 
   void clockLoop();
-  void tick();  // one 4 ms controller step, under mutex_
-  void sendEgm();
+  void tick();     // one 4 ms controller step, under mutex_ (controller_emulator.cpp)
+  void sendEgm();  // one EgmRobot, under mutex_ (egm_stream.cpp)
   void log(int msgtype, int code, const std::string& title, const std::string& description);
+  // One RWS request, under mutex_ (rws_resources.cpp).
   void handle(const httplib::Request& req, httplib::Response& res, const std::string& method);
+  // The request's session (cookies or a valid digest), or nullptr with a 401 challenge in `res`.
   const Session* authenticate(const httplib::Request& req, httplib::Response& res);
   std::string timestamp() const;
 

@@ -1,0 +1,345 @@
+// The emulator's RWS 1.0 side: digest authentication and sessions, then every resource the
+// bridge (and ABB's RWS 1.0 reference) uses: files, mastership, panel, event log, I/O, motion
+// system, RAPID execution and tasks. See docs/controller_emulator.md.
+// The emulator header (Eigen) before httplib.h: glibc's resolver macros break Eigen otherwise.
+#include "laam_correction/emulator/controller_emulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "laam_correction/emulator/digest_auth.hpp"
+#include "rws_reply.hpp"
+
+namespace laam {
+namespace emu {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+}  // namespace
+
+const ControllerEmulator::Session* ControllerEmulator::authenticate(const httplib::Request& req, httplib::Response& res) {
+  const std::string sid = cookieValue(req.get_header_value("Cookie"), "-http-session-");
+  if (!sid.empty()) {
+    auto it = sessions_.find(sid);
+    if (it != sessions_.end() && cookieValue(req.get_header_value("Cookie"), "ABBCX") == it->second.abbcx) return &it->second;
+  }
+  auto nextRandom = [this] {
+    rng_state_ ^= rng_state_ << 13;
+    rng_state_ ^= rng_state_ >> 7;
+    rng_state_ ^= rng_state_ << 17;
+    return rng_state_;
+  };
+  auto challenge = [&] {
+    std::ostringstream n;
+    n << std::hex << nextRandom() << nextRandom();
+    nonces_.push_back(n.str());
+    if (nonces_.size() > 64) nonces_.erase(nonces_.begin());
+    res.set_header("WWW-Authenticate", digestChallenge(n.str(), md5Hex(n.str()).substr(0, 16)));
+    replyError(res, false, 401, kErrGeneric, "Unauthorized");
+    return nullptr;
+  };
+  const DigestCheck digest = checkDigest(req.get_header_value("Authorization"), req.method, options_.user, options_.password);
+  if (!digest.valid || std::find(nonces_.begin(), nonces_.end(), digest.nonce) == nonces_.end()) return challenge();
+  Session s;
+  std::ostringstream id, cx;
+  id << std::hex << nextRandom() << nextRandom();
+  cx << std::hex << nextRandom();
+  s.id = id.str();
+  s.abbcx = cx.str();
+  res.set_header("Set-Cookie", "-http-session-=" + s.id + "; Path=/; httponly");
+  res.set_header("Set-Cookie", "ABBCX=" + s.abbcx + "; Path=/; httponly");
+  return &(sessions_[s.id] = s);
+}
+
+void ControllerEmulator::handle(const httplib::Request& req, httplib::Response& res, const std::string& method) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (dropped_) {
+    res.status = 503;
+    return;
+  }
+  const Session* session = authenticate(req, res);
+  if (!session) return;
+  const std::string sid = session->id;
+  const bool json = req.has_param("json") && req.get_param_value("json") == "1";
+  const std::string host = "http://" + options_.bind_address + ":" + std::to_string(port_);
+  const auto parts = splitPath(req.path);
+  // Query parameters plus the form fields of an x-www-form-urlencoded body (RWS data params).
+  httplib::Params params = req.params;
+  if (req.get_header_value("Content-Type").rfind("application/x-www-form-urlencoded", 0) == 0 && !req.body.empty()) {
+    httplib::Params form;
+    httplib::detail::parse_query_text(req.body, form);
+    for (const auto& kv : form) params.insert(kv);
+  }
+  auto param = [&](const char* name) {
+    const auto it = params.find(name);
+    return it == params.end() ? std::string() : it->second;
+  };
+  const std::string action = param("action");
+  auto notFound = [&] { replyError(res, json, 404, kErrNotFound, "Resource not found: " + req.path); };
+  auto bad = [&](const std::string& msg) { replyError(res, json, 400, kErrGeneric, msg); };
+  auto holdsMastership = [&] { return mastership_owner_ == sid; };
+  auto noContent = [&] { res.status = 204; };
+  if (parts.empty()) return notFound();
+
+  // ---- /logout -------------------------------------------------------------------------
+  if (parts.size() == 1 && parts[0] == "logout" && method == "GET") {
+    if (mastership_owner_ == sid) mastership_owner_.clear();
+    sessions_.erase(sid);
+    res.status = 200;
+    return;
+  }
+
+  // ---- /fileservice/$HOME/<name> -------------------------------------------------------
+  if (parts[0] == "fileservice") {
+    if (parts.size() < 2 || (parts[1] != "$HOME" && parts[1] != "%24HOME")) return notFound();
+    if (parts.size() == 2 && method == "GET") {
+      std::vector<Item> items;
+      for (const auto& [name, content] : files_) items.push_back({"fs-file", name, {{"fs-size", std::to_string(content.size())}, {"fs-readonly", "false"}}});
+      return reply(res, json, host + "/fileservice/$HOME/", items);
+    }
+    if (parts.size() != 3) return notFound();
+    const std::string& name = parts[2];
+    if (method == "PUT") {
+      if (options_.refuse_upload) {
+        log(3, 71001, "File upload refused", "Emulator fault option --refuse-upload: $HOME/" + name);
+        return replyError(res, json, 403, kErrGeneric, "Write access to $HOME/" + name + " refused");
+      }
+      const bool existed = files_.count(name) > 0;
+      files_[name] = req.body;
+      res.status = existed ? 200 : 201;
+      return;
+    }
+    auto it = files_.find(name);
+    if (it == files_.end()) return notFound();
+    if (method == "GET") { res.status = 200; res.set_content(it->second, "application/octet-stream"); return; }
+    if (method == "DELETE") { files_.erase(it); return noContent(); }
+    return bad("method not allowed on a file");
+  }
+
+  if (parts[0] != "rw") return notFound();
+  const std::string area = parts.size() > 1 ? parts[1] : "";
+
+  // ---- /rw/mastership[/rapid|cfg|motion] ----------------------------------------------
+  if (area == "mastership") {
+    if (parts.size() > 3 || (parts.size() == 3 && parts[2] != "rapid" && parts[2] != "cfg" && parts[2] != "motion")) return notFound();
+    if (method == "GET") {
+      return reply(res, json, host + "/rw/", {{"msh-resource", parts.size() == 3 ? parts[2] : "mastership",
+                                               {{"mastership", mastership_owner_.empty() ? "nomaster" : "remote"},
+                                                {"holder", mastership_owner_.empty() ? "" : (mastership_owner_ == sid ? "you" : "other")}}}});
+    }
+    if (method != "POST") return bad("method not allowed");
+    if (action == "request") {
+      if (!mastership_owner_.empty() && mastership_owner_ != sid) return replyError(res, json, 403, kErrMastership, "Mastership is held by another client");
+      mastership_owner_ = sid;
+      return noContent();
+    }
+    if (action == "release") {
+      if (mastership_owner_ == sid) mastership_owner_.clear();
+      return noContent();
+    }
+    return bad("unknown action '" + action + "'");
+  }
+
+  // ---- /rw/panel/ctrlstate, /rw/panel/opmode --------------------------------------------
+  if (area == "panel" && parts.size() == 3) {
+    if (parts[2] == "ctrlstate") {
+      if (method == "GET") return reply(res, json, host + "/rw/panel/", {{"pnl-ctrlstate", "ctrlstate", {{"ctrlstate", ctrlstate_}}}});
+      if (method == "POST" && action == "setctrlstate") {
+        const std::string want = param("ctrl-state");
+        if (ctrlstate_ == "emergencystop") return bad("Emergency stop active: reset the emergency stop circuit first");
+        if (want != "motoron" && want != "motoroff") return bad("ctrl-state must be motoron or motoroff");
+        if (want == "motoroff" && task_.state() == rapid::RapidTask::State::Running) task_.emergencyStop();
+        ctrlstate_ = want;
+        log(1, want == "motoron" ? 10011 : 10012, want == "motoron" ? "Motors ON state" : "Motors OFF state", "Requested over RWS.");
+        return noContent();
+      }
+      return bad("unsupported request on ctrlstate");
+    }
+    if (parts[2] == "opmode" && method == "GET") return reply(res, json, host + "/rw/panel/", {{"pnl-opmode", "opmode", {{"opmode", "AUTO"}}}});
+    return notFound();
+  }
+
+  // ---- /rw/elog/<domain> -------------------------------------------------------------
+  if (area == "elog" && parts.size() == 3) {
+    int domain = -1;
+    try { domain = std::stoi(parts[2]); } catch (...) { return notFound(); }
+    if (domain != 0) return notFound();  // the emulator keeps one log: the common domain 0
+    if (method == "POST" && action == "clear") { elog_.clear(); return noContent(); }
+    if (method != "GET") return bad("method not allowed");
+    std::vector<Item> items;
+    for (auto it = elog_.rbegin(); it != elog_.rend(); ++it) {
+      items.push_back({"elog-message-li", "/rw/elog/0/" + std::to_string(it->sequence),
+                       {{"msgtype", std::to_string(it->msgtype)}, {"code", std::to_string(it->code)}, {"tstamp", it->timestamp},
+                        {"title", it->title}, {"desc", it->description}}});
+    }
+    return reply(res, json, host + "/rw/elog/0/", items);
+  }
+
+  // ---- /rw/iosystem/signals[/<path>/]<name> ------------------------------------------
+  if (area == "iosystem" && parts.size() >= 3 && parts[2] == "signals") {
+    auto signalItem = [&](const std::string& name) {
+      const int v = task_.output(name);
+      return Item{"ios-signal-li", options_.signal_device + "/" + name,
+                  {{"name", name}, {"type", "DO"}, {"category", ""}, {"lvalue", std::to_string(v)}, {"lstate", "not simulated"}, {"unitnm", options_.signal_device}}};
+    };
+    if (parts.size() == 3 && method == "GET") {
+      std::vector<Item> items;
+      for (const auto& s : options_.signals) items.push_back(signalItem(s));
+      return reply(res, json, host + "/rw/iosystem/", items);
+    }
+    const std::string name = parts.back();
+    bool known = false;
+    std::string canonical;
+    for (const auto& s : options_.signals) if (s == name) { known = true; canonical = s; }
+    if (!known) return notFound();
+    if (method == "GET") return reply(res, json, host + "/rw/iosystem/", {signalItem(canonical)});
+    if (method == "POST" && action == "set") {
+      const std::string lv = param("lvalue");
+      if (lv != "0" && lv != "1") return bad("lvalue must be 0 or 1 for a digital output");
+      task_.setOutput(canonical, lv == "1" ? 1 : 0);
+      return noContent();
+    }
+    return bad("unsupported request on a signal");
+  }
+
+  // ---- /rw/motionsystem/mechunits/<unit>/jointtarget | robtarget ----------------------
+  if (area == "motionsystem" && parts.size() == 5 && parts[2] == "mechunits" && method == "GET") {
+    const std::string& unit = parts[3];
+    const std::string& what = parts[4];
+    const auto& q = task_.joints();
+    const auto& pos = task_.positionerJoints();
+    if (what == "jointtarget" && (unit == "ROB_1" || unit == "STN1")) {
+      Item it{"ms-jointtarget", "jointtarget", {}};
+      for (int k = 0; k < 6; ++k) {
+        const bool used = unit == "ROB_1" || k < 2;
+        const double v = unit == "ROB_1" ? q[k] * kRadToDeg : (k < 2 ? pos[k] * kRadToDeg : 0.0);
+        it.fields.push_back({"rax_" + std::to_string(k + 1), used ? fmt(v) : "9E+09"});
+      }
+      for (const char* e : {"eax_a", "eax_b", "eax_c", "eax_d", "eax_e", "eax_f"}) it.fields.push_back({e, "9E+09"});
+      return reply(res, json, host + "/rw/motionsystem/", {it});
+    }
+    if (what == "robtarget" && unit == "ROB_1") {
+      const std::string coord = param("coordinate");
+      if (!coord.empty() && coord != "Base" && coord != "World" && coord != "Wobj")
+        return bad("coordinate must be Base, World or Wobj");
+      const Eigen::Isometry3d t = (coord == "Base" || coord == "World") ? task_.tcpInWorld() : task_.tcpInWobj();
+      const Eigen::Quaterniond o(t.linear());
+      auto cf = [](double a) { return std::to_string(static_cast<int>(std::floor(a / (3.14159265358979323846 / 2.0)))); };
+      Item it{"ms-robtargets", "robtarget",
+              {{"x", fmt(t.translation().x() * 1000)}, {"y", fmt(t.translation().y() * 1000)}, {"z", fmt(t.translation().z() * 1000)},
+               {"q1", fmt(o.w(), 6)}, {"q2", fmt(o.x(), 6)}, {"q3", fmt(o.y(), 6)}, {"q4", fmt(o.z(), 6)},
+               {"cf1", cf(q[0])}, {"cf4", cf(q[3])}, {"cf6", cf(q[5])}, {"cfx", std::to_string(q[4] < 0 ? 1 : 0)},
+               {"eax_a", fmt(pos[0] * kRadToDeg)}, {"eax_b", fmt(pos[1] * kRadToDeg)},
+               {"eax_c", "9E+09"}, {"eax_d", "9E+09"}, {"eax_e", "9E+09"}, {"eax_f", "9E+09"}}};
+      return reply(res, json, host + "/rw/motionsystem/", {it});
+    }
+    return notFound();
+  }
+
+  if (area != "rapid") return notFound();
+
+  // ---- /rw/rapid/execution -----------------------------------------------------------
+  const bool running = task_.state() == rapid::RapidTask::State::Running;
+  if (parts.size() == 3 && parts[2] == "execution") {
+    if (method == "GET") {
+      return reply(res, json, host + "/rw/rapid/", {{"rap-execution", "execution", {{"ctrlexecstate", running ? "running" : "stopped"}, {"cycle", "once"}}}});
+    }
+    if (method != "POST") return bad("method not allowed");
+    if (action == "resetpp") {
+      if (!holdsMastership()) return replyError(res, json, 403, kErrMastership, "Mastership is required to reset the program pointer");
+      if (running) return bad("The program is running: stop it before moving the program pointer");
+      try {
+        task_.resetProgramPointer(program_);
+      } catch (const rapid::RapidError& e) {
+        log(3, 40010, "Reference error", e.what());
+        return bad(std::string("Program pointer not set: ") + e.what());
+      }
+      program_ended_ = false;
+      log(1, 10002, "Program pointer has been reset", "Task " + options_.task + ": program pointer at main.");
+      return noContent();
+    }
+    if (action == "start") {
+      const std::string execmode = param("execmode");
+      if (!execmode.empty() && execmode != "continue") return bad("execmode '" + execmode + "' is not supported by the emulator (use continue)");
+      if (ctrlstate_ != "motoron") return bad("Cannot start: controller is in state " + ctrlstate_);
+      if (running) return noContent();
+      if (!task_.hasProgramPointer()) {
+        if (!program_ended_) return bad("Cannot start: no program pointer (reset the program pointer to main)");
+        try {
+          task_.resetProgramPointer(program_);  // a finished cycle=once program restarts at main
+        } catch (const rapid::RapidError& e) {
+          log(3, 40010, "Reference error", e.what());
+          return bad(e.what());
+        }
+      }
+      program_ended_ = false;
+      task_.start();
+      log(1, 10052, "Program started", "Task " + options_.task + " started from " + task_.pointerRoutine() + ".");
+      return noContent();
+    }
+    if (action == "stop") {
+      task_.stop();
+      log(1, 10124, "Program stopped", "Stop requested over RWS.");
+      return noContent();
+    }
+    return bad("unknown action '" + action + "'");
+  }
+
+  // ---- /rw/rapid/tasks[/<task>[/modules|/pcp]] --------------------------------------
+  if (parts.size() >= 3 && parts[2] == "tasks") {
+    auto taskItem = [&](const char* type) {
+      return Item{type, options_.task,
+                  {{"name", options_.task}, {"type", "norm"}, {"taskstate", program_.modules().empty() ? "initiated" : "linked"},
+                   {"excstate", running ? "started" : (task_.hasProgramPointer() ? "ready" : "stopped")}, {"active", "On"}, {"motiontask", "TRUE"}}};
+    };
+    if (parts.size() == 3 && method == "GET") return reply(res, json, host + "/rw/rapid/", {taskItem("rap-task-li")});
+    if (parts[3] != options_.task) return notFound();
+    if (parts.size() == 4 && method == "GET" && action.empty()) return reply(res, json, host + "/rw/rapid/", {taskItem("rap-task")});
+    if (parts.size() == 5 && parts[4] == "modules" && method == "GET") {
+      std::vector<Item> items;
+      for (const auto& m : program_.moduleNames()) items.push_back({"rap-module-info-li", m, {{"name", m}, {"type", "ProgMod"}}});
+      return reply(res, json, host + "/rw/rapid/", items);
+    }
+    if (parts.size() == 5 && parts[4] == "pcp" && method == "GET") {
+      return reply(res, json, host + "/rw/rapid/", {{"pcp-info", "ProgramPointer",
+                                                     {{"beginposition", std::to_string(task_.pointerLine()) + ",1"},
+                                                      {"modulemame", task_.pointerModule()},
+                                                      {"routinename", task_.pointerRoutine()}}}});
+    }
+    if (parts.size() == 4 && method == "POST" && (action == "loadmod" || action == "unloadmod")) {
+      if (!holdsMastership()) return replyError(res, json, 403, kErrMastership, "Mastership is required to " + action);
+      if (running) return bad("The program is running: stop it before changing modules");
+      if (action == "unloadmod") {
+        try {
+          program_.unloadModule(param("module"));
+        } catch (const rapid::RapidError& e) {
+          return bad(e.what());
+        }
+        task_.clearProgramPointer();
+        return noContent();
+      }
+      std::string path = param("modulepath");
+      const std::string prefix = "$HOME/";
+      if (path.rfind(prefix, 0) != 0) return bad("modulepath must be $HOME/<file>, got '" + path + "'");
+      auto it = files_.find(path.substr(prefix.size()));
+      if (it == files_.end()) return bad("File not found: " + path);
+      const std::string replace = param("replace");
+      try {
+        const std::string name = program_.loadModule(it->second, path, replace == "true");
+        log(1, 10165, "Module loaded", "Module " + name + " loaded from " + path + ".");
+      } catch (const rapid::RapidError& e) {
+        log(3, 40001, "Module load failed", path + ": " + (e.line() > 0 ? "line " + std::to_string(e.line()) + ": " : std::string()) + e.reason());
+        return bad("Module not loaded: " + std::string(e.what()));
+      }
+      return noContent();
+    }
+    return notFound();
+  }
+  return notFound();
+}
+
+
+}  // namespace emu
+}  // namespace laam
