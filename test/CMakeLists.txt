@@ -74,6 +74,9 @@ target_include_directories(test_irb4400_kinematics PRIVATE ${catkin_INCLUDE_DIRS
 laam_add_gtest(test_rws_client SOURCES unit/abb/test_rws_client.cpp
   LIBS laam_abb laam_digest_auth PkgConfig::CPP_HTTPLIB Threads::Threads)
 laam_add_gtest(test_egm_receiver SOURCES unit/abb/test_egm_receiver.cpp LIBS laam_abb)
+# ProgramRunner (the bridge's program execution) against the fake IRC5 in-process.
+laam_add_gtest(test_program_runner SOURCES unit/abb/test_program_runner.cpp
+  LIBS laam_abb laam_digest_auth PkgConfig::CPP_HTTPLIB Threads::Threads)
 laam_add_gtest(test_rapid_interpreter SOURCES unit/abb/rapid/test_rapid_interpreter.cpp LIBS laam_core)
 laam_add_gtest(test_program_validator SOURCES unit/abb/rapid/test_program_validator.cpp LIBS laam_core)
 # RapidMotion's defaults against config/bridge.yaml and cell.launch, read as the tools read them.

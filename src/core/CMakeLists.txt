@@ -53,16 +53,19 @@ target_compile_options(laam_core PRIVATE ${LAAM_WARNINGS})
 target_link_libraries(laam_core PUBLIC
   ${PCL_LIBRARIES} CGAL::CGAL ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 
-# laam_abb: the ROS-free client side of the controller (RWS 1.0 over libcurl, EGM over UDP).
+# laam_abb: the ROS-free client side of the controller (RWS 1.0 over libcurl, EGM over UDP) and
+# the program runner the RapidBridge nodelet builds (validation and RAPID from laam_core).
 # Static + PIC for the same reason as laam_egm_proto (proto/CMakeLists.txt).
 add_library(laam_abb STATIC
   abb/rws_client.cpp
-  abb/egm_receiver.cpp)
+  abb/egm_receiver.cpp
+  abb/program_runner.cpp    # queue, EGM loop, stop service, status
+  abb/program_run.cpp)      # one run: start, supervision, safe stop
 set_target_properties(laam_abb PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(laam_abb PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_options(laam_abb PRIVATE ${LAAM_WARNINGS})
-target_link_libraries(laam_abb PUBLIC CURL::libcurl nlohmann_json::nlohmann_json Threads::Threads
-  laam_egm_proto)
+target_link_libraries(laam_abb PUBLIC laam_core CURL::libcurl nlohmann_json::nlohmann_json
+  Threads::Threads laam_egm_proto)
 
 install(TARGETS laam_core laam_abb
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -2,7 +2,8 @@
 // FakeRwsServer: digest, cookies, recorded requests), mastership enforced for loadmod / unloadmod
 // / resetpp, a program that "runs" for a set wall time with the laser output on (as if a TriggIO
 // had fired), and an EGM EgmRobot stream to the bridge. It is deliberately not the emulator: it
-// models only what the bridge's safety logic reacts to. Faults: EGM pause, HTTP black hole.
+// models only what the bridge's safety logic reacts to. Faults: EGM pause, HTTP black hole, a
+// program that the controller stops with an error (failNextProgram).
 // Test control (through the same digest-protected server):
 //   POST /fake/egm?pause=1|0        stop / resume the EGM stream
 //   POST /fake/blackhole?seconds=s  requests in the next s seconds get no reply (then 503)
@@ -58,6 +59,13 @@ class FakeAbbController {
                                                                std::chrono::duration<double>(seconds));
   }
 
+  // The next started program ends after its run time with an error in the event log (msgtype 3,
+  // `title`), as a RAPID or motion error would.
+  void failNextProgram(const std::string& title) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    fail_title_ = title;
+  }
+
   bool laserOn() {
     std::lock_guard<std::mutex> lock(mutex_);
     return signals_["doLaserOn"];
@@ -96,6 +104,8 @@ class FakeAbbController {
     if (running_ && std::chrono::steady_clock::now() >= run_until_) {
       running_ = false;
       signals_["doLaserOn"] = false;  // the program's own TriggIO off at the end of the track
+      if (failing_) errors_.push_back(failing_title_);
+      failing_ = false;
     }
   }
 
@@ -161,6 +171,9 @@ class FakeAbbController {
         }
         ++starts_;
         running_ = true;
+        failing_ = !fail_title_.empty();
+        failing_title_ = fail_title_;
+        fail_title_.clear();
         signals_["doLaserOn"] = true;
         run_until_ = std::chrono::steady_clock::now() +
                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -185,8 +198,13 @@ class FakeAbbController {
       res.set_content(state("pnl-opmode", "opmode", "AUTO"), "application/json");
     } else if (path == "/rw/elog/0") {
       res.status = 200;
-      res.set_content(R"({"_embedded":{"_state":[{"_type":"elog-message-li","_title":"/rw/elog/0/1",)"
-                      R"("msgtype":"1","code":"10002","title":"Program pointer reset","desc":""}]}})",
+      std::string errors;  // newest first, after the first entry (sequence 1)
+      for (std::size_t i = errors_.size(); i-- > 0;)
+        errors += R"({"_type":"elog-message-li","_title":"/rw/elog/0/)" + std::to_string(i + 2) +
+                  R"(","msgtype":"3","code":"40020","title":")" + errors_[i] + R"(","desc":"line 12"},)";
+      res.set_content(R"({"_embedded":{"_state":[)" + errors +
+                          R"({"_type":"elog-message-li","_title":"/rw/elog/0/1",)"
+                          R"("msgtype":"1","code":"10002","title":"Program pointer reset","desc":""}]}})",
                       "application/json");
     } else if (path == "/logout") {
       res.status = 200;
@@ -272,6 +290,9 @@ class FakeAbbController {
   bool mastership_ = false;
   bool running_ = false;
   int starts_ = 0, stops_ = 0;
+  std::string fail_title_, failing_title_;  // failNextProgram: armed / for the running program
+  bool failing_ = false;
+  std::vector<std::string> errors_;  // error titles in the event log, oldest first
   std::chrono::steady_clock::time_point run_until_, black_hole_until_;
   int egm_port_ = 0;
   std::atomic<bool> egm_run_{false}, egm_paused_{false};

@@ -19,7 +19,7 @@
 // A 401 on an established session (controller restarted, session expired) is answered once
 // with a fresh session: cookies cleared, new digest handshake.
 //
-// Errors: every failure throws laam::RwsError with the method, the resource, the HTTP status (0
+// Errors: every failure throws laam::RwsError (rws_api.hpp) with the method, the resource, the HTTP status (0
 // when there was no HTTP reply at all: refused, reset, timed out) and the controller's own error
 // text from the reply body. A client object is safe to use from several threads (one request at a
 // time).
@@ -28,12 +28,14 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "laam_correction/abb/rws_api.hpp"
+
 namespace laam {
 
+/// Where and as whom RwsClient talks to the controller.
 struct RwsOptions {
   std::string host = "127.0.0.1";
   int port = 80;                        // RWS 1.0 on the IRC5 service / WAN port
@@ -45,83 +47,76 @@ struct RwsOptions {
   double request_timeout = 5.0;         // s, whole request (upload included)
 };
 
-class RwsError : public std::runtime_error {
- public:
-  RwsError(const std::string& method, const std::string& resource, long http_status,
-           const std::string& detail);
-  long httpStatus() const { return http_status_; }       // 0: no HTTP reply (connection fault)
-  const std::string& detail() const { return detail_; }  // controller text or curl error
-  bool connectionLost() const { return http_status_ == 0; }
-
- private:
-  long http_status_;
-  std::string detail_;
-};
-
-// One raw exchange (for callers that need a resource this class has no method for).
+/// One raw exchange (for callers that need a resource this class has no method for).
 struct RwsResponse {
   long status = 0;
   std::string content_type;
   std::string body;
 };
 
-// One entry of /rw/elog/<domain>.
-struct RwsElogMessage {
-  int sequence = 0;
-  std::string msgtype;  // "1" information, "2" warning, "3" error
-  std::string code;
-  std::string timestamp;
-  std::string title;
-  std::string description;
-};
-
-class RwsClient {
+/// RWS 1.0 over libcurl with one reused session; implements RwsApi (see the file comment).
+class RwsClient : public RwsApi {
  public:
+  /// Checks the options (host, port, timeouts, names); no request is sent yet.
   explicit RwsClient(RwsOptions options);
-  ~RwsClient();  // best-effort logout
+  /// Best-effort logout.
+  ~RwsClient() override;
   RwsClient(const RwsClient&) = delete;
   RwsClient& operator=(const RwsClient&) = delete;
 
+  /// The options the client was made with.
   const RwsOptions& options() const { return options_; }
 
-  // Files in the controller's $HOME ($HOME/<name>); name: file name only, no '/'.
-  void uploadFile(const std::string& name, const std::string& content);
+  /// Writes $HOME/<name> (name: file name only, no '/').
+  void uploadFile(const std::string& name, const std::string& content) override;
+  /// Deletes $HOME/<name>.
   void deleteFile(const std::string& name);
 
-  // Mastership over RAPID (required for loadmod, unloadmod, resetpp).
-  void requestMastership();
-  void releaseMastership();
+  /// Mastership over options().mastership_domain (required for loadmod, unloadmod, resetpp).
+  void requestMastership() override;
+  /// Releases the mastership.
+  void releaseMastership() override;
 
-  // Loads $HOME/<file_name> into options().task, replacing a module of the same name.
-  void loadModule(const std::string& file_name, bool replace = true);
-  void unloadModule(const std::string& module_name);
+  /// Loads $HOME/<file_name> into options().task, replacing a module of the same name.
+  void loadModule(const std::string& file_name, bool replace = true) override;
+  /// Unloads a module from options().task.
+  void unloadModule(const std::string& module_name) override;
 
-  void resetProgramPointer();
-  void start();               // regain=continue, execmode=continue, cycle=once
-  void stop();                // stopmode=stop
-  std::string executionState();  // "running" | "stopped"
+  /// Program pointer to main.
+  void resetProgramPointer() override;
+  /// regain=continue, execmode=continue, cycle=once.
+  void start() override;
+  /// stopmode=stop.
+  void stop() override;
+  /// "running" | "stopped".
+  std::string executionState() override;
 
-  bool digitalSignal(const std::string& signal);  // lvalue of a digital signal
-  void setDigitalSignal(const std::string& signal, bool value);
+  /// lvalue of a digital signal.
+  bool digitalSignal(const std::string& signal) override;
+  /// Sets the lvalue of a digital signal.
+  void setDigitalSignal(const std::string& signal, bool value) override;
 
-  std::string controllerState();  // "motoron", "motoroff", "guardstop", "emergencystop", ...
-  std::string operationMode();    // "AUTO", "MANR", "MANF", ...
-  // Newest first, as the controller lists them.
-  std::vector<RwsElogMessage> eventLog(int domain = 0);
+  /// "motoron", "motoroff", "guardstop", "emergencystop", ...
+  std::string controllerState() override;
+  /// "AUTO", "MANR", "MANF", ...
+  std::string operationMode() override;
+  /// Newest first, as the controller lists them.
+  std::vector<RwsElogMessage> eventLog(int domain = 0) override;
 
+  /// Ends the session on the controller (GET /logout).
   void logout();
 
-  // Sends one request; throws RwsError unless the status is one of `accepted`.
+  /// Sends one request; throws RwsError unless the status is one of `accepted`.
   RwsResponse request(const std::string& method, const std::string& resource,
                       const std::string& form_body = {},
                       const std::vector<long>& accepted = {200});
 
-  // Value of field `name` in an RWS reply: JSON `_embedded._state[index].<name>` or XHTML
-  // `<span class="<name>">value</span>` (the index-th occurrence). Empty if absent.
+  /// Value of field `name` in an RWS reply: JSON `_embedded._state[index].<name>` or XHTML
+  /// `<span class="<name>">value</span>` (the index-th occurrence). Empty if absent.
   static std::string replyField(const std::string& body, const std::string& name,
                                 std::size_t index = 0);
-  // The controller's error text in a reply body (JSON status.msg or XHTML class="msg"),
-  // or the body itself, trimmed and shortened, if it has neither.
+  /// The controller's error text in a reply body (JSON status.msg or XHTML class="msg"),
+  /// or the body itself, trimmed and shortened, if it has neither.
   static std::string errorText(const std::string& body);
 
  private:
