@@ -17,6 +17,7 @@
 
 namespace laam {
 
+/// One EgmRobot message in SI units (radians, metres) with the controller clock.
 struct EgmState {
   std::uint32_t seqno = 0;      // header.seqno (wraps)
   std::uint32_t tm = 0;         // header.tm, ms (controller send time stamp)
@@ -31,31 +32,37 @@ struct EgmState {
   bool motors_on = false;               // motorState == MOTORS_ON
   bool rapid_running = false;           // rapidExecState == RAPID_RUNNING
   std::vector<double> test_signals;     // testSignals.signals (the emulator: its digital outputs)
+  /// Controller clock, s.
   double controllerTime() const { return double(clock_sec) + 1e-6 * double(clock_usec); }  // s
 };
 
-// Parses one EgmRobot datagram. Throws std::invalid_argument for anything that is not a valid
-// EgmRobot with 6 finite robot joints (and finite external joints, if any).
+/// Parses one EgmRobot datagram. Throws std::invalid_argument for anything that is not a valid
+/// EgmRobot with 6 finite robot joints (and finite external joints, if any).
 EgmState parseEgmRobot(const std::string& datagram);
 
+/// A UDP socket receiving the controller's EgmRobot stream.
 class EgmReceiver {
  public:
-  // Binds a UDP socket on bind_address:port (port 0: an ephemeral port, see port()).
-  // Throws std::runtime_error if the socket cannot be bound.
+  /// Binds a UDP socket on bind_address:port (port 0: an ephemeral port, see port()).
+  /// Throws std::runtime_error if the socket cannot be bound.
   explicit EgmReceiver(int port, const std::string& bind_address = "0.0.0.0");
+  /// Closes the socket.
   ~EgmReceiver();
   EgmReceiver(const EgmReceiver&) = delete;
   EgmReceiver& operator=(const EgmReceiver&) = delete;
 
+  /// The bound UDP port.
   int port() const { return port_; }
 
-  // Waits at most `wait` seconds for one valid message (invalid datagrams are counted and
-  // skipped). Returns nullopt on timeout.
+  /// Waits at most `wait` seconds for one valid message (invalid datagrams are counted and
+  /// skipped). Returns nullopt on timeout.
   std::optional<EgmState> receive(double wait);
 
-  // True if a valid message arrived within the last `timeout` seconds.
+  /// True if a valid message arrived within the last `timeout` seconds.
   bool streamAlive(double timeout) const;
+  /// Datagrams skipped as invalid so far.
   std::size_t invalidCount() const { return invalid_; }
+  /// Why the last invalid datagram was skipped.
   const std::string& lastError() const { return last_error_; }
 
  private:

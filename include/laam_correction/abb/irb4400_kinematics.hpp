@@ -21,50 +21,53 @@
 
 namespace laam {
 
-using Irb4400Joints = std::array<double, 6>;  // rad, joint_1 .. joint_6
+/// Axis angles of the IRB 4400, rad, joint_1 .. joint_6.
+using Irb4400Joints = std::array<double, 6>;
 
+/// ABB IRB 4400/60 working range: +-165, +95/-70, +65/-60, +-200, +-120, +-400 deg.
 struct Irb4400Limits {
-  // ABB IRB 4400/60 working range: +-165, +95/-70, +65/-60, +-200, +-120, +-400 deg.
+  /// Lower limits, rad.
   static const Irb4400Joints& lower();
+  /// Upper limits, rad.
   static const Irb4400Joints& upper();
 };
 
-// Outcome of an inverse-kinematics request. `ok` false -> `reason` says why (out of
-// reach, only solutions outside the joint limits, wrist singular ...); `joints` is then
-// unspecified. Never throws for an unreachable pose: a controller reports it as an error.
+/// Outcome of an inverse-kinematics request. `ok` false -> `reason` says why (out of
+/// reach, only solutions outside the joint limits, wrist singular ...); `joints` is then
+/// unspecified. Never throws for an unreachable pose: a controller reports it as an error.
 struct Irb4400IkResult {
   bool ok = false;
   Irb4400Joints joints{};
   std::string reason;
 };
 
-// URDF tool0 (flange) pose in base_link.
+/// URDF tool0 (flange) pose in base_link.
 Eigen::Isometry3d irb4400Forward(const Irb4400Joints& q);
-// Wrist centre (intersection of axes 4, 5, 6) in base_link.
+/// Wrist centre (intersection of axes 4, 5, 6) in base_link.
 Eigen::Vector3d irb4400WristCentre(const Irb4400Joints& q);
 
-// All analytic solutions for a URDF tool0 pose, ignoring joint limits (axes 4 and 6 in
-// (-pi, pi]); empty if the wrist centre is out of reach. At a wrist singularity
-// (axis 5 = 0) axis 4 is fixed to 0 and axis 6 takes the whole wrist roll.
+/// All analytic solutions for a URDF tool0 pose, ignoring joint limits (axes 4 and 6 in
+/// (-pi, pi]); empty if the wrist centre is out of reach. At a wrist singularity
+/// (axis 5 = 0) axis 4 is fixed to 0 and axis 6 takes the whole wrist roll.
 std::vector<Irb4400Joints> irb4400InverseAll(const Eigen::Isometry3d& tool0);
 
-// The solution inside the joint limits closest (weighted joint distance, wrist axes
-// count less) to `seed`; axes 4 and 6 may use any 2*pi multiple inside their limits.
-// At a wrist singularity the split between axes 4 and 6 keeps axis 4 at the seed.
+/// The solution inside the joint limits closest (weighted joint distance, wrist axes
+/// count less) to `seed`; axes 4 and 6 may use any 2*pi multiple inside their limits.
+/// At a wrist singularity the split between axes 4 and 6 keeps axis 4 at the seed.
 Irb4400IkResult irb4400Inverse(const Eigen::Isometry3d& tool0, const Irb4400Joints& seed);
 
-// True if every joint is inside its limits (with `tolerance` rad); else `why` names the
-// first offending joint.
+/// True if every joint is inside its limits (with `tolerance` rad); else `why` names the
+/// first offending joint.
 bool irb4400WithinLimits(const Irb4400Joints& q, std::string* why = nullptr,
                          double tolerance = 1e-9);
 
-// Pose of ABB's RAPID tool0 frame (z = flange normal) in the URDF tool0 frame
-// (x = flange normal): a rotation of +90 deg about y, no translation.
+/// Pose of ABB's RAPID tool0 frame (z = flange normal) in the URDF tool0 frame
+/// (x = flange normal): a rotation of +90 deg about y, no translation.
 Eigen::Isometry3d rapidTool0InUrdfTool0();
 
-// IRBP A positioner of urdf/laam_cell.urdf: pose of `positioner_turntable` (centre of the
-// table surface) in `world` for tilt (positioner_joint_1) and turntable
-// (positioner_joint_2) angles, rad. The robot base_link coincides with world.
+/// IRBP A positioner of urdf/laam_cell.urdf: pose of `positioner_turntable` (centre of the
+/// table surface) in `world` for tilt (positioner_joint_1) and turntable
+/// (positioner_joint_2) angles, rad. The robot base_link coincides with world.
 Eigen::Isometry3d positionerTurntablePose(double tilt, double turntable);
 
 }  // namespace laam

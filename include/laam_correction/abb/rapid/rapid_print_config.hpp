@@ -3,9 +3,14 @@
 // tests. One reader, so the offline experiment and the cell cannot read the same file
 // differently. ROS-free (header-only template).
 //
-// A Source provides, for each key, `bool get(const std::string& key, T& value)` with T = double,
-// std::string and std::vector<double>; it returns false when the key is absent (the option
-// keeps its value) and throws std::invalid_argument when the key is there with the wrong type.
+// The key-value Source concept (the one description; the adapters point here):
+//   bool get(const std::string& key, T& value)   for T = double, std::string, std::vector<double>
+//   * key absent: returns false and leaves `value` alone (the option keeps its default);
+//   * key present with the right type: stores it in `value`, returns true;
+//   * key present with the wrong type: throws std::invalid_argument naming the key.
+// Keys are the top-level names of config/bridge.yaml. Adapters: laam::YamlParamSource
+// (io/yaml_param_source.hpp, the file itself, no ROS) and laam_correction::RosParamSource
+// (src/ros_support/ros_param_source.hpp, a NodeHandle's private parameters).
 #pragma once
 
 #include <cmath>
@@ -19,7 +24,7 @@
 
 namespace laam {
 
-// [x, y, z] (finite numbers); `fallback` when the key is absent.
+/// [x, y, z] (finite numbers); `fallback` when the key is absent.
 template <class Source>
 Eigen::Vector3d readVector3(Source& src, const std::string& key, const Eigen::Vector3d& fallback,
                             const std::string& who) {
@@ -30,7 +35,7 @@ Eigen::Vector3d readVector3(Source& src, const std::string& key, const Eigen::Ve
   return Eigen::Vector3d(v[0], v[1], v[2]);
 }
 
-// Unit quaternion in ROS order [x, y, z, w]; normalised, a zero quaternion is refused.
+/// Unit quaternion in ROS order [x, y, z, w]; normalised, a zero quaternion is refused.
 template <class Source>
 Eigen::Quaterniond readQuaternion(Source& src, const std::string& key, const Eigen::Quaterniond& fallback,
                                   const std::string& who) {
@@ -42,16 +47,16 @@ Eigen::Quaterniond readQuaternion(Source& src, const std::string& key, const Eig
   return Eigen::Quaterniond(v[3] / n, v[0] / n, v[1] / n, v[2] / n);
 }
 
-// A scalar or string; unchanged when the key is absent.
+/// A scalar or string; unchanged when the key is absent.
 template <class Source, class T>
 void readScalar(Source& src, const std::string& key, T& value) {
   T v = value;
   if (src.get(key, v)) value = v;
 }
 
-// Reads into `o` the print options config/bridge.yaml carries (units there: m, s, kg, kg m^2;
-// quaternions [x, y, z, w]); absent keys leave `o` as it is. `who` prefixes error messages.
-// Throws std::invalid_argument for a malformed value or an unknown laser_switching.
+/// Reads into `o` the print options config/bridge.yaml carries (units there: m, s, kg, kg m^2;
+//// quaternions [x, y, z, w]); absent keys leave `o` as it is. `who` prefixes error messages.
+/// Throws std::invalid_argument for a malformed value or an unknown laser_switching.
 template <class Source>
 void readRapidPrintOptions(Source& src, RapidPrintOptions& o, const std::string& who) {
   readScalar(src, "travel_speed", o.travel_speed);        // m/s
