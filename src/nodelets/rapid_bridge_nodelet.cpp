@@ -32,7 +32,7 @@
 #include "ros_support/bridge_conversions.hpp"
 #include "ros_support/goal_registry.hpp"
 #include "ros_support/ros_param_source.hpp"
-#include "ros_support/toolpath_conversions.hpp"
+#include "ros_support/msg_conversions.hpp"
 
 namespace laam_correction {
 
