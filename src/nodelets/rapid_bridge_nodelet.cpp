@@ -53,7 +53,8 @@ class RapidBridgeNodelet : public nodelet::Nodelet {
   bool stopService(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   // ProgramRunner callbacks.
   void onLog(laam::RunnerLogLevel level, const std::string& text, bool throttled);
-  void onEgm(const laam::EgmState& s);
+  void onEgm(const laam::EgmState& s);        // controller clock, /clock
+  void onEgmJoints(const laam::EgmState& s);  // /joint_states
   void onJobDone(const laam::ProgramJob& job, const laam::ProgramOutcome& outcome);
   void publishState();
 
@@ -94,6 +95,7 @@ void RapidBridgeNodelet::onInit() {
   cb.state_changed = [this] { publishState(); };
   cb.log = [this](laam::RunnerLogLevel l, const std::string& t, bool throttled) { onLog(l, t, throttled); };
   cb.egm_message = [this](const laam::EgmState& s) { onEgm(s); };
+  cb.egm_joints = [this](const laam::EgmState& s) { onEgmJoints(s); };
   cb.feedback = [this](std::uint64_t id, const std::string& state, const std::string& program, double elapsed) {
     auto goal = goals_.get(id);
     laam_correction::ExecuteProgramFeedback fb;
@@ -227,10 +229,14 @@ void RapidBridgeNodelet::publishState() {
   state_pub_.publish(laam_correction::RobotState::ConstPtr(msg));
 }
 
+// The controller clock an EgmRobot carries (zero without one).
+static ros::Time controllerTime(const laam::EgmState& s) {
+  return s.has_clock ? ros::Time(static_cast<uint32_t>(s.clock_sec), s.clock_usec * 1000u) : ros::Time();
+}
+
 void RapidBridgeNodelet::onEgm(const laam::EgmState& s) {
-  ros::Time controller_time;
+  const ros::Time controller_time = controllerTime(s);
   if (s.has_clock) {
-    controller_time = ros::Time(static_cast<uint32_t>(s.clock_sec), s.clock_usec * 1000u);
     std::lock_guard<std::mutex> lock(clock_mutex_);
     last_controller_time_ = controller_time;
     have_clock_ = true;
@@ -246,7 +252,10 @@ void RapidBridgeNodelet::onEgm(const laam::EgmState& s) {
       NODELET_WARN_THROTTLE(5.0, "RapidBridge: controller clock went backwards; /clock held");
     }
   }
-  const ros::Time stamp = stamp_with_controller_time_ && s.has_clock ? controller_time : ros::Time::now();
+}
+
+void RapidBridgeNodelet::onEgmJoints(const laam::EgmState& s) {
+  const ros::Time stamp = stamp_with_controller_time_ && s.has_clock ? controllerTime(s) : ros::Time::now();
   joint_pub_.publish(boost::make_shared<const sensor_msgs::JointState>(toJointStateMsg(s, joint_names_, stamp)));
 }
 

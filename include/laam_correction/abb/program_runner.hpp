@@ -97,8 +97,12 @@ struct ProgramRunnerCallbacks {
   std::function<void()> state_changed;
   /// A log line; `throttled`: a repeating failure, at most every few seconds is enough.
   std::function<void(RunnerLogLevel level, const std::string& text, bool throttled)> log;
-  /// Every valid EgmRobot, before the runner looks at its test signals.
+  /// Every valid EgmRobot, before the runner looks at its test signals (the controller clock:
+  /// a state change it causes is stamped with this message's time).
   std::function<void(const EgmState& state)> egm_message;
+  /// The same EgmRobot after its test signals were applied (joint states follow the laser state
+  /// of their message, the order the deposition twin was calibrated with).
+  std::function<void(const EgmState& state)> egm_joints;
   /// Progress of the running job with a goal: "uploading" | "running" | "stopping".
   std::function<void(std::uint64_t goal, const std::string& state, const std::string& program,
                      double elapsed)> feedback;

@@ -129,6 +129,7 @@ void ProgramRunner::egmLoop() {
       }
       if (changed) stateChanged();  // stamped with this message's controller time
     }
+    if (callbacks_.egm_joints) callbacks_.egm_joints(*s);
   }
 }
 
