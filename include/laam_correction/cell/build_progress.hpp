@@ -46,8 +46,8 @@ class BuildProgress {
   /// m, the nominal part's height at the end of a cycle, min(i H_n, H_total): the volume error's cap.
   double cycleNominalHeight(int cycle) const;
   /// For a build that threw or was cancelled: `outcome` (the runner's, default-constructed when
-  /// it threw) with the cycles finished so far, their layers added to its totals and the last
-  /// one's height as the final height.
+  /// it threw) with the cycles finished so far, layer totals at least those cycles' sums (a
+  /// runner's own totals already count them) and the last one's height as the final height.
   BuildOutcome partialOutcome(BuildOutcome outcome, bool cancelled) const;
 
  private:

@@ -44,11 +44,16 @@ double BuildProgress::cycleNominalHeight(int cycle) const { return std::min(cycl
 
 BuildOutcome BuildProgress::partialOutcome(BuildOutcome outcome, bool cancelled) const {
   outcome.cycles = cycles_;
+  // A runner that returned (cancelled between steps) has counted every layer laid, including a
+  // cycle it did not finish; one that threw left zeros: the finished cycles are the floor.
+  int nominal = 0, correction = 0;
   for (const auto& c : cycles_) {
-    outcome.nominal_layers += c.nominal_layers;
-    outcome.correction_layers += c.correction_layers;
+    nominal += c.nominal_layers;
+    correction += c.correction_layers;
     outcome.final_height = c.height_after;
   }
+  outcome.nominal_layers = std::max(outcome.nominal_layers, nominal);
+  outcome.correction_layers = std::max(outcome.correction_layers, correction);
   outcome.cancelled = cancelled;
   return outcome;
 }

@@ -109,15 +109,16 @@ TEST(BuildProgress, PartialOutcomeSumsTheCyclesDone) {
   EXPECT_EQ(o.correction_layers, 3);
   EXPECT_DOUBLE_EQ(o.final_height, 0.0079);
   EXPECT_TRUE(o.cancelled);
-  // A runner's outcome (cancelled between steps) keeps its totals; the cycles are added to them.
+  // A runner's outcome (cancelled between steps) already counts every layer laid, including
+  // the 3 of an unfinished third cycle: its totals stand, the finished cycles are not added again.
   BuildOutcome runner;
-  runner.nominal_layers = 4;
-  runner.correction_layers = 1;
+  runner.nominal_layers = 20;
+  runner.correction_layers = 3;
   runner.final_height = 0.001;
   const BuildOutcome r = p.partialOutcome(runner, true);
   EXPECT_EQ(r.cycles.size(), 2u);
-  EXPECT_EQ(r.nominal_layers, 21);
-  EXPECT_EQ(r.correction_layers, 4);
+  EXPECT_EQ(r.nominal_layers, 20);
+  EXPECT_EQ(r.correction_layers, 3);
   EXPECT_DOUBLE_EQ(r.final_height, 0.0079);
 }
 
