@@ -36,6 +36,10 @@ set(LAAM_CORE_CELL
   cell/build_runner.cpp
   cell/build_record.cpp)
 set(LAAM_CORE_REPORT
+  report/colour_map.cpp
+  report/text_format.cpp
+  report/build_folder.cpp
+  report/comparison_table.cpp
   report/build_figures.cpp
   report/plan_image.cpp)
 set(LAAM_CORE_IO

@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "laam_correction/report/build_figures.hpp"
+#include "laam_correction/report/comparison_table.hpp"
 
 namespace po = boost::program_options;
 

@@ -5,124 +5,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
-#include <map>
-#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <regex>
 
-#include "laam_correction/io/cloud_io.hpp"
+#include "laam_correction/report/colour_map.hpp"
+#include "laam_correction/report/text_format.hpp"
 
 namespace laam {
 namespace {
-
-namespace fs = std::filesystem;
-using nlohmann::json;
-
-// ---------------------------------------------------------------------------------------------
-// JSON with one-line errors naming the file and the field.
-
-json readJson(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw BuildFolderError(path + ": cannot open");
-  try {
-    return json::parse(in);
-  } catch (const json::exception& e) {
-    throw BuildFolderError(path + ": not valid JSON (" + e.what() + ")");
-  }
-}
-
-const json& field(const json& j, const char* key, const std::string& path) {
-  if (!j.is_object()) throw BuildFolderError(path + ": expected a JSON object");
-  const auto it = j.find(key);
-  if (it == j.end()) throw BuildFolderError(path + ": missing \"" + key + "\"");
-  return *it;
-}
-
-double number(const json& j, const char* key, const std::string& path) {
-  const json& v = field(j, key, path);
-  if (!v.is_number() || !std::isfinite(v.get<double>()))
-    throw BuildFolderError(path + ": \"" + key + "\" must be a finite number");
-  return v.get<double>();
-}
-
-std::optional<double> numberOrNull(const json& j, const char* key, const std::string& path) {
-  if (!j.is_object() || !j.contains(key) || j.at(key).is_null()) return std::nullopt;
-  return number(j, key, path);
-}
-
-long long integer(const json& j, const char* key, const std::string& path) {
-  const json& v = field(j, key, path);
-  if (!v.is_number() || v.get<double>() != std::floor(v.get<double>()))
-    throw BuildFolderError(path + ": \"" + key + "\" must be an integer");
-  return v.get<long long>();
-}
-
-bool boolean(const json& j, const char* key, const std::string& path) {
-  const json& v = field(j, key, path);
-  if (!v.is_boolean()) throw BuildFolderError(path + ": \"" + key + "\" must be true or false");
-  return v.get<bool>();
-}
-
-std::string text(const json& j, const char* key, const std::string& path) {
-  const json& v = field(j, key, path);
-  if (!v.is_string()) throw BuildFolderError(path + ": \"" + key + "\" must be a string");
-  return v.get<std::string>();
-}
-
-Eigen::Vector2d pair2(const json& j, const char* key, const std::string& path) {
-  const json& v = field(j, key, path);
-  if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
-    throw BuildFolderError(path + ": \"" + key + "\" must be [x, y] in metres");
-  return {v[0].get<double>(), v[1].get<double>()};
-}
-
-void readReport(const json& r, const std::string& path, BuildFolderCycle& c) {
-  c.has_report = true;
-  c.nominal_layers = int(integer(r, "nominal_layers", path));
-  c.nominal_top = number(r, "nominal_top_m", path);
-  c.height_before = number(r, "height_before_m", path);
-  c.delta_h = number(r, "delta_h_m", path);
-  c.corrected = boolean(r, "corrected", path);
-  c.correction_layers = int(integer(r, "correction_layers", path));
-  c.plan_time = number(r, "plan_time_s", path);
-  c.plan_time_per_layer = number(r, "plan_time_per_layer_s", path);
-  c.height_after = number(r, "height_after_m", path);
-  c.delta_h_after = number(r, "delta_h_after_m", path);
-  c.height_error = number(r, "height_error_m", path);
-  c.next_layers = int(integer(r, "next_layers", path));
-  c.volume_error = numberOrNull(r, "volume_error_m3", path);
-}
-
-Cloud::Ptr loadScan(const std::string& path) {
-  try {
-    return loadCloud(path, CloudFormat::Pcd);
-  } catch (const std::exception& e) {
-    throw BuildFolderError(e.what());
-  }
-}
-
-// ---------------------------------------------------------------------------------------------
-// Formatting.
-
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-
-std::string mm(double metres, const char* f = "%.2f") { return fmt(f, metres * 1e3); }
-
-const BuildFolderCycle* lastReported(const BuildFolder& b) {
-  for (auto it = b.cycles.rbegin(); it != b.cycles.rend(); ++it)
-    if (it->has_report) return &*it;
-  return nullptr;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Drawing.
 
 const cv::Scalar kBlack(0, 0, 0), kGrey(150, 150, 150), kLight(225, 225, 225), kWhite(255, 255, 255);
 const cv::Scalar kOutline(255, 0, 255);  // magenta: not in the JET scale, visible on all of it
@@ -138,26 +29,11 @@ int textWidth(const std::string& s, double scale = 0.42) {
   return cv::getTextSize(s, kFont, scale, 1, &base).width;
 }
 
-// OpenCV's JET colour map as a 256-entry table: blue (low) .. red (high).
-const std::vector<cv::Vec3b>& jet() {
-  static const std::vector<cv::Vec3b> lut = [] {
-    cv::Mat ramp(256, 1, CV_8UC1), rgb;
-    for (int i = 0; i < 256; ++i) ramp.at<uchar>(i) = uchar(i);
-    cv::applyColorMap(ramp, rgb, cv::COLORMAP_JET);
-    std::vector<cv::Vec3b> v(256);
-    for (int i = 0; i < 256; ++i) v[i] = rgb.at<cv::Vec3b>(i);
-    return v;
-  }();
-  return lut;
-}
 
-cv::Vec3b colourOf(double t) { return jet()[std::size_t(std::lround(std::clamp(t, 0.0, 1.0) * 255))]; }
-
-// Distinct line colours (BGR) for the cycles.
+// Distinct line colours (BGR) for the cycles: tab10 without grey and cyan.
 cv::Scalar cycleColour(std::size_t i) {
-  static const cv::Scalar p[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {40, 39, 214},
-                                 {189, 103, 148}, {75, 86, 140}, {194, 119, 227}, {34, 189, 188}};
-  return p[i % (sizeof p / sizeof p[0])];
+  static const std::size_t p[] = {0, 1, 2, 3, 4, 5, 6, 8};
+  return tab10Colour(p[i % (sizeof p / sizeof p[0])]);
 }
 
 void dashedLine(cv::Mat& img, cv::Point a, cv::Point b, cv::Scalar colour, int dash = 6) {
@@ -225,186 +101,11 @@ void drawPanel(cv::Mat& img, cv::Rect r, const Cloud& cloud, double top, const V
       if (cnt.at<double>(y, x) > 0) d = sum.at<double>(y, x) / cnt.at<double>(y, x);
       else if (bcnt.at<double>(y, x) > 0) d = bsum.at<double>(y, x) / bcnt.at<double>(y, x);
       else continue;
-      img.at<cv::Vec3b>(r.y + y, r.x + x) = colourOf((d + range) / (2 * range));
+      img.at<cv::Vec3b>(r.y + y, r.x + x) = jetColour((d + range) / (2 * range));
     }
 }
 
 }  // namespace
-
-// ---------------------------------------------------------------------------------------------
-
-BuildFolder loadBuildFolder(const std::string& dir, bool load_scans) {
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw BuildFolderError(dir + ": no such build folder");
-  BuildFolder b;
-  b.dir = dir;
-  const std::string bpath = (fs::path(dir) / "build.json").string();
-  if (!fs::exists(bpath, ec)) throw BuildFolderError(dir + ": no build.json (not a build folder)");
-  const json bj = readJson(bpath);
-  b.part_file = text(bj, "part_file", bpath);
-  b.layer_height = number(bj, "layer_height_m", bpath);
-  b.cycle_height = number(bj, "cycle_height_m", bpath);
-  b.total_height = number(bj, "total_height_m", bpath);
-  b.correction = boolean(bj, "correction", bpath);
-  b.seed = integer(bj, "seed", bpath);
-  b.label = text(bj, "label", bpath);
-  if (!(b.layer_height > 0)) throw BuildFolderError(bpath + ": \"layer_height_m\" must be > 0");
-
-  // cycle_<NN>, in cycle order.
-  std::map<int, fs::path> cycle_dirs;
-  const std::regex name("cycle_([0-9]+)");
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    std::smatch m;
-    const std::string n = e.path().filename().string();
-    if (e.is_directory() && std::regex_match(n, m, name)) cycle_dirs[std::stoi(m[1])] = e.path();
-  }
-  if (ec) throw BuildFolderError(dir + ": cannot list (" + ec.message() + ")");
-  int expected = 1;
-  for (const auto& [i, p] : cycle_dirs) {
-    if (i != expected) throw BuildFolderError(p.string() + ": cycle " + std::to_string(expected) + " is missing before it");
-    ++expected;
-    BuildFolderCycle c;
-    c.cycle = i;
-    const std::string rpath = (p / "report.json").string();
-    if (fs::exists(rpath, ec)) {
-      const json r = readJson(rpath);
-      if (integer(r, "cycle", rpath) != i) throw BuildFolderError(rpath + ": \"cycle\" does not match the folder");
-      readReport(r, rpath, c);
-    }
-    if (load_scans) {
-      for (auto [file, target] : {std::pair{"scan_after_deposition.pcd", &c.scan_after_deposition},
-                                  std::pair{"scan_after_correction.pcd", &c.scan_after_correction}}) {
-        const std::string s = (p / file).string();
-        if (fs::exists(s, ec)) *target = loadScan(s);
-      }
-    }
-    b.cycles.push_back(std::move(c));
-  }
-
-  const std::string spath = (fs::path(dir) / "summary.json").string();
-  if (fs::exists(spath, ec)) {
-    const json s = readJson(spath);
-    b.complete = true;
-    b.success = boolean(s, "success", spath);
-    b.message = text(s, "message", spath);
-    b.nominal_layers = int(integer(s, "nominal_layers", spath));
-    b.correction_layers = int(integer(s, "correction_layers", spath));
-    b.final_height = number(s, "final_height_m", spath);
-    b.height_error = number(s, "height_error_m", spath);
-    b.volume_error = numberOrNull(s, "volume_error_m3", spath);
-    const json& sec = field(s, "section", spath);
-    b.section_centre = pair2(sec, "centre_m", spath);
-    b.section_size = pair2(sec, "size_m", spath);
-    const json& cycles = field(s, "cycles", spath);
-    if (!cycles.is_array()) throw BuildFolderError(spath + ": \"cycles\" must be an array");
-    // The cycle reports are repeated in the summary; a cycle whose folder report is missing
-    // (never the supervisor's own order) is taken from there.
-    for (std::size_t k = 0; k < cycles.size(); ++k) {
-      const int i = int(integer(cycles[k], "cycle", spath));
-      if (i < 1 || i > int(b.cycles.size()))
-        throw BuildFolderError(spath + ": cycle " + std::to_string(i) + " has no cycle folder");
-      if (!b.cycles[i - 1].has_report) readReport(cycles[k], spath, b.cycles[i - 1]);
-    }
-  }
-  return b;
-}
-
-ComparisonTable compareBuilds(const std::vector<BuildFolder>& builds) {
-  ComparisonTable t;
-  for (const auto& b : builds) t.columns.push_back(b.label);
-  t.columns.push_back("paper");
-  auto row = [&](const std::string& name, auto value, const std::string& paper) {
-    ComparisonTable::Row r{name, {}};
-    for (const auto& b : builds) r.values.push_back(value(b));
-    r.values.push_back(paper);
-    t.rows.push_back(std::move(r));
-  };
-  const std::string inc = " (incomplete)";
-  row("status", [&](const BuildFolder& b) -> std::string {
-    if (!b.complete) return "incomplete, " + std::to_string(b.cycles.size()) + " cycle folders";
-    return b.success ? "complete" : "failed: " + b.message;
-  }, "-");
-  row("correction", [](const BuildFolder& b) -> std::string { return b.correction ? "on" : "off"; }, "off / on");
-  row("integrated absolute volume error (mm^3)", [&](const BuildFolder& b) -> std::string {
-    std::optional<double> v = b.volume_error;
-    if (!b.complete)
-      if (const BuildFolderCycle* c = lastReported(b)) v = c->volume_error;
-    return (v ? fmt("%.1f", *v * 1e9) : std::string("n/a")) + (b.complete ? "" : inc);
-  }, fmt("%.1f", kPaperVolumeErrorOpen * 1e9) + " / " + fmt("%.1f", kPaperVolumeErrorCorrected * 1e9));
-  row("final height (mm)", [&](const BuildFolder& b) -> std::string {
-    if (b.complete) return mm(b.final_height, "%.3f");
-    const BuildFolderCycle* c = lastReported(b);
-    return c ? mm(c->height_after, "%.3f") + inc : "n/a";
-  }, "-");
-  row("final height error (mm)", [&](const BuildFolder& b) -> std::string {
-    if (b.complete) return mm(b.height_error, "%+.3f");
-    const BuildFolderCycle* c = lastReported(b);
-    return c ? mm(c->height_error, "%+.3f") + inc : "n/a";
-  }, "-");
-  row("delta h per cycle (mm; -> after correction)", [&](const BuildFolder& b) -> std::string {
-    std::string s;
-    for (const auto& c : b.cycles) {
-      if (!s.empty()) s += ", ";
-      if (!c.has_report) {
-        s += "?";
-        continue;
-      }
-      s += mm(c.delta_h);
-      if (c.corrected) s += "->" + mm(c.delta_h_after);
-    }
-    return s.empty() ? "n/a" : s;
-  }, "-");
-  row("correction layers added", [&](const BuildFolder& b) -> std::string {
-    if (b.complete) return std::to_string(b.correction_layers);
-    int k = 0;
-    for (const auto& c : b.cycles) k += c.correction_layers;
-    return std::to_string(k) + inc;
-  }, "-");
-  row("planning time per correction layer (s)", [&](const BuildFolder& b) -> std::string {
-    double t = 0;
-    int k = 0;
-    for (const auto& c : b.cycles)
-      if (c.has_report && c.correction_layers > 0) t += c.plan_time_per_layer * c.correction_layers, k += c.correction_layers;
-    return k ? fmt("%.3f", t / k) : "-";
-  }, fmt("%.2f", kPaperPlanTimePerLayer));
-  return t;
-}
-
-std::string formatTableText(const ComparisonTable& t) {
-  std::size_t w0 = 0;
-  for (const auto& r : t.rows) w0 = std::max(w0, r.name.size());
-  std::vector<std::size_t> w(t.columns.size());
-  for (std::size_t c = 0; c < t.columns.size(); ++c) {
-    w[c] = t.columns[c].size();
-    for (const auto& r : t.rows) w[c] = std::max(w[c], r.values[c].size());
-  }
-  auto line = [&](const std::string& name, const std::vector<std::string>& v) {
-    std::string s = name + std::string(w0 - name.size(), ' ');
-    for (std::size_t c = 0; c < v.size(); ++c) s += "  " + std::string(w[c] - v[c].size(), ' ') + v[c];
-    return s + "\n";
-  };
-  std::string out = line("", t.columns);
-  for (const auto& r : t.rows) out += line(r.name, r.values);
-  return out;
-}
-
-std::string formatTableMarkdown(const ComparisonTable& t) {
-  auto esc = [](std::string s) {
-    for (std::size_t p = 0; (p = s.find('|', p)) != std::string::npos; p += 2) s.replace(p, 1, "\\|");
-    return s;
-  };
-  std::string out = "| |";
-  for (const auto& c : t.columns) out += " " + esc(c) + " |";
-  out += "\n| --- |";
-  for (std::size_t c = 0; c < t.columns.size(); ++c) out += " ---: |";
-  out += "\n";
-  for (const auto& r : t.rows) {
-    out += "| " + esc(r.name) + " |";
-    for (const auto& v : r.values) out += " " + esc(v) + " |";
-    out += "\n";
-  }
-  return out;
-}
 
 cv::Mat drawSurfacesPerCycle(const std::vector<BuildFolder>& builds, const FigureOptions& o) {
   std::size_t cols = 1;
@@ -431,7 +132,7 @@ cv::Mat drawSurfacesPerCycle(const std::vector<BuildFolder>& builds, const Figur
       const BuildFolderCycle& cy = b.cycles[c];
       const cv::Rect rect(row_label_w + int(c) * (P + gap), y0, P, P);
       std::string t = "cycle " + std::to_string(cy.cycle);
-      if (cy.has_report) t += ", top " + mm(cy.nominal_top, "%.1f") + " mm, dh " + mm(cy.delta_h) + " mm";
+      if (cy.has_report) t += ", top " + formatMm(cy.nominal_top, "%.1f") + " mm, dh " + formatMm(cy.delta_h) + " mm";
       label(img, t, {rect.x, y0 - 8}, 0.38);
       if (cy.scan_after_deposition && cy.has_report) {
         drawPanel(img, rect, *cy.scan_after_deposition, cy.nominal_top, v, o.colour_range);
@@ -453,17 +154,17 @@ cv::Mat drawSurfacesPerCycle(const std::vector<BuildFolder>& builds, const Figur
   }
   // Colour legend.
   const int lx = W - legend_w + 20, ly0 = head_h + title_h, lh = std::max(120, rows * (P + title_h) - title_h);
-  for (int y = 0; y < lh; ++y) cv::line(img, {lx, ly0 + y}, {lx + 18, ly0 + y}, cv::Scalar(colourOf(1.0 - double(y) / (lh - 1))), 1);
+  for (int y = 0; y < lh; ++y) cv::line(img, {lx, ly0 + y}, {lx + 18, ly0 + y}, cv::Scalar(jetColour(1.0 - double(y) / (lh - 1))), 1);
   cv::rectangle(img, {lx, ly0}, {lx + 18, ly0 + lh}, kBlack, 1);
   const double rmm = o.colour_range * 1e3;
   for (int k = 0; k <= 6; ++k) {
     const double val = rmm - k * rmm / 3.0;
     const int y = ly0 + int(std::lround(k / 6.0 * (lh - 1)));
     cv::line(img, {lx + 18, y}, {lx + 23, y}, kBlack, 1);
-    label(img, fmt("%+.1f", val), {lx + 26, y + 4}, 0.38);
+    label(img, formatText("%+.1f", val), {lx + 26, y + 4}, 0.38);
   }
   label(img, "mm", {lx + 26, ly0 - 10}, 0.38);
-  label(img, "colour: height - nominal top of the cycle, " + fmt("%.1f", -rmm) + " .. " + fmt("%+.1f", rmm) +
+  label(img, "colour: height - nominal top of the cycle, " + formatText("%.1f", -rmm) + " .. " + formatText("%+.1f", rmm) +
                  " mm (clipped)",
         {10, H - 24}, 0.42);
   label(img, "magenta dashes: nominal cross-section; white: no scan point", {10, H - 8}, 0.42);
@@ -541,18 +242,18 @@ cv::Mat drawXzProfiles(const std::vector<BuildFolder>& builds, const FigureOptio
     // Axes, grid, ticks (mm).
     for (double z = zmin; z <= zmax + 1e-9; z += zstep) {
       cv::line(img, px(v.x0, z), px(v.x1, z), kLight, 1);
-      label(img, mm(z, "%.0f"), px(v.x0, z) + cv::Point(-30, 4), 0.38);
+      label(img, formatMm(z, "%.0f"), px(v.x0, z) + cv::Point(-30, 4), 0.38);
     }
     const double xstep = (v.x1 - v.x0) > 0.03 ? 0.01 : 0.005;
     for (double x = std::ceil(v.x0 / xstep) * xstep; x <= v.x1 + 1e-9; x += xstep) {
       cv::line(img, px(x, zmin), px(x, zmax), kLight, 1);
-      label(img, mm(x, "%.0f"), px(x, zmin) + cv::Point(-8, 18), 0.38);
+      label(img, formatMm(x, "%.0f"), px(x, zmin) + cv::Point(-8, 18), 0.38);
     }
     cv::rectangle(img, px(v.x0, zmax), px(v.x1, zmin), kBlack, 1);
     label(img, "x (mm)", px(0.5 * (v.x0 + v.x1), zmin) + cv::Point(-20, 36), 0.42);
     label(img, "z (mm)", {x0 + 8, mt - 16}, 0.42);
-    label(img, b.label + (b.complete ? "" : " (incomplete)") + ": XZ section at y = " + mm(yc, "%.1f") + " mm (+-" +
-                   mm(o.section_band, "%.1f") + " mm)",
+    label(img, b.label + (b.complete ? "" : " (incomplete)") + ": XZ section at y = " + formatMm(yc, "%.1f") + " mm (+-" +
+                   formatMm(o.section_band, "%.1f") + " mm)",
           {x0 + ml, 16}, 0.48);
     double sx0 = v.x0, sx1 = v.x1;
     if (b.section_centre && b.section_size)

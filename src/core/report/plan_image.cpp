@@ -7,6 +7,7 @@
 
 #include "laam_correction/io/cloud_io.hpp"
 #include "laam_correction/io/plan_json.hpp"
+#include "laam_correction/report/colour_map.hpp"
 
 namespace laam {
 namespace {
@@ -44,8 +45,8 @@ cv::Mat drawPlan(const CorrectionPlan& plan, const PolygonWithHoles& cross_secti
     }
   const double extent = std::max(hi.x() - lo.x(), hi.y() - lo.y());
   View v{lo, hi, panel, (panel - 40) / std::max(extent, 1e-9)};
-  static const cv::Scalar palette[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {189, 103, 148},
-                                       {75, 86, 140},  {194, 119, 227}, {34, 189, 188}, {207, 190, 23}};
+  // Cluster colours: tab10 without red (laser-on) and grey.
+  static const std::size_t palette[] = {0, 1, 2, 4, 5, 6, 8, 9};
 
   for (int i = 0; i < panels; ++i) {
     const int x0 = i * panel;
@@ -69,7 +70,7 @@ cv::Mat drawPlan(const CorrectionPlan& plan, const PolygonWithHoles& cross_secti
     }
     for (std::size_t k = 0; k < l.above.size(); ++k) {
       const int label = l.labels[k];
-      const cv::Scalar c = label < 0 ? cv::Scalar(0, 0, 0) : palette[label % 8];
+      const cv::Scalar c = label < 0 ? cv::Scalar(0, 0, 0) : tab10Colour(palette[label % 8]);
       cv::circle(img, v.px(l.above[k], x0), 1, c, -1);
     }
     for (const auto& c : l.clusters)

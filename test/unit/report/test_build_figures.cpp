@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "laam_correction/report/build_figures.hpp"
+#include "laam_correction/report/comparison_table.hpp"
 
 using namespace laam;
 using nlohmann::json;
