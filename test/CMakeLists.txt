@@ -84,6 +84,8 @@ laam_add_gtest(test_controller_emulator SOURCES unit/emulator/test_controller_em
   LIBS laam_abb_emulator)
 
 laam_add_gtest(test_build_record SOURCES unit/cell/test_build_record.cpp LIBS laam_core)
+laam_add_gtest(test_experiment SOURCES unit/cell/test_experiment.cpp unit/report/test_experiment_report.cpp
+  LIBS laam_core)
 laam_add_gtest(test_build_figures SOURCES unit/report/test_build_figures.cpp LIBS laam_core)
 add_dependencies(test_build_figures laam_report)
 

@@ -34,13 +34,15 @@ set(LAAM_CORE_ABB
 set(LAAM_CORE_CELL
   cell/build_cycle.cpp
   cell/build_runner.cpp
-  cell/build_record.cpp)
+  cell/build_record.cpp
+  cell/experiment.cpp)
 set(LAAM_CORE_REPORT
   report/colour_map.cpp
   report/text_format.cpp
   report/build_folder.cpp
   report/comparison_table.cpp
   report/build_figures.cpp
+  report/experiment_report.cpp
   report/plan_image.cpp)
 set(LAAM_CORE_IO
   io/cloud_io.cpp

@@ -12,10 +12,13 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "laam_correction/report/build_figures.hpp"
+#include "laam_correction/report/colour_map.hpp"
 #include "laam_correction/report/comparison_table.hpp"
+#include "laam_correction/report/text_format.hpp"
 
 using namespace laam;
 using nlohmann::json;
@@ -374,4 +377,23 @@ TEST(LaamReportCli, BadInputExitsWithOneLineAndWritesNothing) {
   EXPECT_EQ(runReport("--build " + bad + " --out " + out).code, 2);
   EXPECT_EQ(slurp(out + "/comparison.md"), "old");
   EXPECT_FALSE(fs::exists(out + "/surfaces_per_cycle.png"));
+}
+
+TEST(ColourMap, JetIsOpenCvsTableAndTab10Wraps) {
+  cv::Mat ramp(1, 256, CV_8UC1), rgb;
+  for (int i = 0; i < 256; ++i) ramp.at<uchar>(0, i) = uchar(i);
+  cv::applyColorMap(ramp, rgb, cv::COLORMAP_JET);
+  for (int i = 0; i < 256; ++i) EXPECT_EQ(jetColour(i / 255.0), rgb.at<cv::Vec3b>(0, i)) << i;
+  EXPECT_EQ(jetColour(-1.0), rgb.at<cv::Vec3b>(0, 0));  // clamped
+  EXPECT_EQ(jetColour(7.0), rgb.at<cv::Vec3b>(0, 255));
+  EXPECT_EQ(tab10Colour(0), cv::Scalar(180, 119, 31));  // matplotlib's blue, BGR
+  EXPECT_EQ(tab10Colour(3), cv::Scalar(40, 39, 214));   // red
+  EXPECT_EQ(tab10Colour(13), tab10Colour(3));
+}
+
+TEST(TextFormat, PrintfIntoAString) {
+  EXPECT_EQ(formatText("%-6s|%+.1f|%d", "ab", 1.25, 7), "ab    |+1.2|7");
+  EXPECT_EQ(formatText("%s", std::string(300, 'x').c_str()).size(), 300u);  // no fixed buffer
+  EXPECT_EQ(formatMm(0.0123), "12.30");
+  EXPECT_EQ(formatMm(-0.0005, "%+.3f"), "-0.500");
 }

@@ -1,0 +1,133 @@
+// The paper's experiment (Sec. 4.1) on the deposition twin, without ROS, as laam_experiment runs
+// it: the 30 x 30 x 16 mm block built with the same seed open loop, corrected with the paper's
+// planner, and corrected with the build strategy (docs/experiment.md), through the same
+// laam::runBuild the CellSupervisor nodelet runs. The report and figures of the result are in
+// report/experiment_report.hpp. ROS-free; SI units (m, s, m^3).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "laam_correction/cell/build_runner.hpp"
+#include "laam_correction/twin/deposition_twin.hpp"
+#include "laam_correction/twin/rapid_twin.hpp"
+
+namespace laam {
+
+/// The twin's height map when the build cycle scanned it.
+struct ExperimentSnapshot {
+  int cycle;
+  std::string when;  // the build cycle's name of the scan
+  HeightGrid map;
+};
+
+/// The deposition twin as the build cycle's cell: tool paths deposit with the robot's motion,
+/// a scan samples the height map on the sensor's grid with its noise (and keeps a snapshot).
+class TwinCell : public CellBackend {
+ public:
+  /// rapid == nullptr: the MotionProfile model; else the emulated controller (RAPID writer +
+  /// interpreter), as the simulated cell moves. scan_pitch (m) and noise (sigma, m) of the scan.
+  TwinCell(DepositionTwin& twin, const MotionProfile& motion, const RapidMotion* rapid, double scan_pitch,
+           double noise, std::uint32_t seed);
+  /// Deposits the path, then idles the twin for inter_layer_time (the robot returns to the start).
+  void execute(const ToolPath& path, const std::string& what) override;
+  /// Samples the height map every scan_pitch with Gaussian noise; records a snapshot.
+  Cloud::Ptr scan(int cycle, const std::string& what) override;
+
+  double inter_layer_time = OpenLoopBuild{}.inter_layer_time;  // s, laser off between layers
+  std::vector<ExperimentSnapshot> snapshots;                   // one per scan, in order
+
+ private:
+  DepositionTwin& twin_;
+  MotionProfile motion_;
+  RapidMotion rapid_;
+  std::unique_ptr<rapid::RapidTask> task_;
+  double pitch_, noise_;
+  std::mt19937 rng_;
+  double time_ = 0.0;
+};
+
+/// The build strategy of the "strategy" build: what a real cell can change besides the paper's
+/// planner (docs/experiment.md). Defaults = the tuned set.
+struct ExperimentStrategy {
+  double nominal_inset = 0.00085;  // m, nominal hatch on the section shrunk by this
+  bool nominal_cross = true;       // nominal layers alternate 0 / 90 deg
+  int nominal_stride = 3;          // nominal tracks in 3 interleaved passes
+  int stride = 3;                  // correction tracks in 3 interleaved passes
+  bool alternate_hatch = true;     // odd correction layers on the perpendicular hatch
+  double end_trim = 0.0005;        // m, correction tracks pulled back at both ends
+  double region_inset = 0.0;       // m
+  double min_on = PlannerParams{}.min_on_length;  // m
+  int rounds = 1;
+  bool fill_to_top = true;         // last cycle filled to the final height (nearest layer)
+  bool peaks_below = true;         // last cycle's nominal layers keep the peaks below the top
+};
+
+/// Everything the experiment's builds depend on (laam_experiment's flags).
+struct ExperimentConfig {
+  std::uint32_t seed = 1;   // powder-flow seed, the same for every build
+  int layers = 32;          // nominal layers (paper: 32)
+  int per_cycle = 8;        // layers per cycle, H_n / h (paper: 8)
+  double resolution = 1e-4;   // m, twin height-map cell
+  double scan_pitch = 2e-4;   // m, scan point spacing
+  double scan_noise = 4e-6;   // m, scan noise sigma
+  double edge_margin = 0.001; // m, planner edge margin for delta h, both corrected builds
+  double fine_dwell = -1.0;   // s, dwell at fine points; < 0: MotionProfile's default
+  bool rapid = false;         // true: motion through the cell's RAPID program (rapid_motion)
+  RapidMotion rapid_motion;   // the simulated cell's values unless the caller changes them
+  DepositionParams deposition;  // the twin (its seed is set from `seed`)
+  ExperimentStrategy strategy;
+
+  static constexpr double kLayerHeight = 0.0005;   // m, h (Table 1)
+  static constexpr double kMapHalfSize = 0.020;    // m, the twin's map is +-this in x and y
+  static constexpr double kBlockSize = 0.030;      // m, the block's square cross-section
+};
+
+/// The three builds of the experiment.
+enum class ExperimentBuild { OpenLoop, PaperCorrection, Strategy };
+/// The build's name in the printed table and on the figures: "open loop", "paper corr.", "strategy".
+const char* experimentBuildName(ExperimentBuild build);
+
+/// One finished build: the cycle records, the scans, the final map and its volume error.
+struct ExperimentRun {
+  BuildOutcome outcome;
+  std::vector<ExperimentSnapshot> snapshots;
+  HeightGrid final_map;       // empty: the build was not run
+  double volume_error = 0.0;  // m^3, against the nominal block
+  double seconds = 0.0;       // wall time
+};
+
+/// Builds one of the three on a fresh twin; obs sees the build cycle's steps.
+ExperimentRun runExperimentBuild(const ExperimentConfig& config, ExperimentBuild build,
+                                 const BuildObserver& obs = {});
+
+/// The experiment's builds: a run per build (empty where it was not built) and the builds the
+/// report shows, in order.
+struct ExperimentResult {
+  std::vector<ExperimentBuild> shown;
+  ExperimentRun open_loop, paper, strategy;
+  /// The run of one build.
+  ExperimentRun& run(ExperimentBuild build);
+  /// The run of one build.
+  const ExperimentRun& run(ExperimentBuild build) const;
+};
+
+/// Where the volume error of a map lies: outside the nominal footprint (material beside the
+/// walls), and inside it by distance to the wall, above and below the nominal top (m^3).
+struct ErrorBreakdown {
+  double outside = 0;                     // beside the walls (nominal height 0 there)
+  double rim_above = 0, rim_below = 0;    // inside, within 1 mm of the wall
+  double band_above = 0, band_below = 0;  // inside, 1..3 mm from the wall
+  double core_above = 0, core_below = 0;  // inside, more than 3 mm from the wall
+  /// The sum of all parts (m^3).
+  double total() const { return outside + rim_above + rim_below + band_above + band_below + core_above + core_below; }
+};
+
+/// The breakdown of map against a centred half_x x half_y (m, half sizes) block of height top (m).
+ErrorBreakdown volumeErrorBreakdown(const HeightGrid& map, double half_x, double half_y, double top);
+
+}  // namespace laam

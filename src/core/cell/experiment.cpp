@@ -1,0 +1,115 @@
+#include "laam_correction/cell/experiment.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace laam {
+
+TwinCell::TwinCell(DepositionTwin& twin, const MotionProfile& motion, const RapidMotion* rapid, double scan_pitch,
+                   double noise, std::uint32_t seed)
+    : twin_(twin), motion_(motion), pitch_(scan_pitch), noise_(noise), rng_(seed) {
+  if (rapid) {
+    rapid_ = *rapid;
+    task_ = makeRapidTask(rapid_);
+  }
+}
+
+void TwinCell::execute(const ToolPath& path, const std::string&) {
+  time_ = task_ ? executeToolPathThroughRapid(twin_, *task_, path, rapid_, time_) : executeToolPath(twin_, path, motion_, time_);
+  // The robot returns to the start between layers: the laser is off for a while and heat
+  // decays (the twin's calibration assumes the same pause, OpenLoopBuild::inter_layer_time).
+  time_ += inter_layer_time;
+  twin_.idleUntil(time_);
+}
+
+Cloud::Ptr TwinCell::scan(int cycle, const std::string& what) {
+  snapshots.push_back({cycle, what, twin_.map()});
+  const HeightGrid& m = twin_.map();
+  std::normal_distribution<double> n(0.0, noise_);
+  Cloud::Ptr c(new Cloud);
+  const double x0 = m.cellX(0), x1 = m.cellX(m.width - 1), y0 = m.cellY(0), y1 = m.cellY(m.height - 1);
+  for (double y = y0; y <= y1; y += pitch_)
+    for (double x = x0; x <= x1; x += pitch_) c->push_back(pcl::PointXYZ(x, y, m.sample(x, y) + n(rng_)));
+  return c;
+}
+
+const char* experimentBuildName(ExperimentBuild build) {
+  switch (build) {
+    case ExperimentBuild::OpenLoop: return "open loop";
+    case ExperimentBuild::PaperCorrection: return "paper corr.";
+    case ExperimentBuild::Strategy: break;
+  }
+  return "strategy";
+}
+
+ExperimentRun runExperimentBuild(const ExperimentConfig& cfg, ExperimentBuild build, const BuildObserver& obs) {
+  const double h = ExperimentConfig::kLayerHeight, half = ExperimentConfig::kMapHalfSize;
+  const PolygonWithHoles section = makeRectangle(0, 0, ExperimentConfig::kBlockSize, ExperimentConfig::kBlockSize);
+  DepositionParams dep = cfg.deposition;
+  dep.seed = cfg.seed;
+  MotionProfile motion;
+  if (cfg.fine_dwell >= 0) motion.fine_point_dwell = cfg.fine_dwell;
+  ExperimentRun run;
+  const auto t0 = std::chrono::steady_clock::now();
+  DepositionTwin twin(makeHeightGrid(-half, half, -half, half, cfg.resolution, 0.0), dep);
+  TwinCell cell(twin, motion, cfg.rapid ? &cfg.rapid_motion : nullptr, cfg.scan_pitch, cfg.scan_noise, cfg.seed + 1000);
+  BuildSpec spec;
+  spec.section_at = [&](double) { return std::vector<PolygonWithHoles>{section}; };
+  spec.layer_height = h;
+  spec.cycle_height = cfg.per_cycle * h;
+  spec.total_height = cfg.layers * h;
+  spec.correction = build != ExperimentBuild::OpenLoop;
+  spec.planner.edge_margin = cfg.edge_margin;
+  // One hatch direction, as the twin was calibrated against the paper's open-loop block.
+  spec.nominal.hatch_angles_rad = {0.0};
+  if (build == ExperimentBuild::Strategy) {
+    const ExperimentStrategy& st = cfg.strategy;
+    spec.nominal.edge_inset = st.nominal_inset;
+    if (st.nominal_cross) spec.nominal.hatch_angles_rad = {0.0, 1.5707963267948966};
+    spec.nominal.track_stride = st.nominal_stride;
+    spec.planner.track_stride = st.stride;
+    spec.planner.alternate_hatch = st.alternate_hatch;
+    spec.planner.end_trim = st.end_trim;
+    spec.planner.region_inset = st.region_inset;
+    spec.planner.min_on_length = st.min_on;
+    spec.correction_rounds = st.rounds;
+    spec.final_fill_to_top = st.fill_to_top;
+    spec.final_peaks_below_top = st.peaks_below;
+  }
+  run.outcome = runBuild(spec, cell, obs);
+  run.snapshots = cell.snapshots;
+  run.final_map = twin.map();
+  run.volume_error = absoluteVolumeError(twin.map(), nominalPrism(section, 0.0, cfg.layers * h));
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return run;
+}
+
+ExperimentRun& ExperimentResult::run(ExperimentBuild build) {
+  return build == ExperimentBuild::OpenLoop ? open_loop : build == ExperimentBuild::PaperCorrection ? paper : strategy;
+}
+
+const ExperimentRun& ExperimentResult::run(ExperimentBuild build) const {
+  return const_cast<ExperimentResult&>(*this).run(build);
+}
+
+ErrorBreakdown volumeErrorBreakdown(const HeightGrid& m, double half_x, double half_y, double top) {
+  ErrorBreakdown b;
+  const double a = m.resolution * m.resolution;
+  for (int iy = 0; iy < m.height; ++iy)
+    for (int ix = 0; ix < m.width; ++ix) {
+      const double x = m.cellX(ix), y = m.cellY(iy), z = m.at(ix, iy);
+      const double d = std::min(half_x - std::abs(x), half_y - std::abs(y));  // > 0 inside
+      if (d < 0) {
+        b.outside += std::abs(z) * a;
+        continue;
+      }
+      const double e = (z - top) * a;
+      double& above = d < 0.001 ? b.rim_above : d < 0.003 ? b.band_above : b.core_above;
+      double& below = d < 0.001 ? b.rim_below : d < 0.003 ? b.band_below : b.core_below;
+      (e > 0 ? above : below) += std::abs(e);
+    }
+  return b;
+}
+
+}  // namespace laam
