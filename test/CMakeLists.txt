@@ -88,6 +88,7 @@ laam_add_gtest(test_experiment SOURCES unit/cell/test_experiment.cpp unit/report
   LIBS laam_core)
 laam_add_gtest(test_build_figures SOURCES unit/report/test_build_figures.cpp LIBS laam_core)
 add_dependencies(test_build_figures laam_report)
+laam_add_gtest(test_plan_summary SOURCES unit/report/test_plan_summary.cpp LIBS laam_core)
 
 # URDF kinematics against ABB's published wrist-centre positions (KDL, no ROS master).
 laam_add_gtest(test_urdf_kinematics SOURCES unit/urdf/test_urdf_kinematics.cpp LIBS ${catkin_LIBRARIES})

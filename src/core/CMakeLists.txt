@@ -43,7 +43,8 @@ set(LAAM_CORE_REPORT
   report/comparison_table.cpp
   report/build_figures.cpp
   report/experiment_report.cpp
-  report/plan_image.cpp)
+  report/plan_image.cpp
+  report/plan_summary.cpp)
 set(LAAM_CORE_IO
   io/cloud_io.cpp
   io/polygon_io.cpp
