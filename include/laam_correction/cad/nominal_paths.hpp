@@ -23,6 +23,7 @@
 
 namespace laam {
 
+/// How the nominal layers are hatched and printed (Table 1 values by default).
 struct NominalPathParams {
   ZigzagParams zigzag;               // dx: hatch interval, m (Table 1: 1 mm); dy (m) sets the slope; nl
   double layer_height = 0.0005;      // m, h (Table 1: 0.5 mm)
@@ -38,23 +39,23 @@ struct NominalPathParams {
                                      // (PlannerParams::track_stride): no heat build-up at turnarounds
 };
 
-// One layer's path on the section (outer rings CCW, holes CW, as PartMesh::slice returns) at
-// height z with the hatch turned by angle_rad. Empty when the section is empty. Throws
-// InvalidPolygon for an invalid section, std::invalid_argument for bad params and
-// PlanningError when nl does not cover the section.
+/// One layer's path on the section (outer rings CCW, holes CW, as PartMesh::slice returns) at
+/// height z with the hatch turned by angle_rad. Empty when the section is empty. Throws
+/// InvalidPolygon for an invalid section, std::invalid_argument for bad params and
+/// PlanningError when nl does not cover the section.
 ToolPath nominalLayerPath(const std::vector<PolygonWithHoles>& section, double z, int layer, double angle_rad,
                           const NominalPathParams& params);
 
-// Base height of layer k (m).
+/// Base height of layer k (m).
 double nominalLayerBase(int layer, double layer_height);
 
-// Layer `layer` of the part: sliced at nominalLayerBase(layer), hatched with its angle.
+/// Layer `layer` of the part: sliced at nominalLayerBase(layer), hatched with its angle.
 ToolPath nominalLayer(const PartMesh& part, int layer, const NominalPathParams& params);
 
-// Layers first .. first+count-1, one ToolPath each.
+/// Layers first .. first+count-1, one ToolPath each.
 std::vector<ToolPath> nominalLayers(const PartMesh& part, int first, int count, const NominalPathParams& params);
 
-// Number of layers that build the part to its top: ceil(height / h) (within 1e-9 m).
+/// Number of layers that build the part to its top: ceil(height / h) (within 1e-9 m).
 int nominalLayerCount(const PartMesh& part, double layer_height);
 
 }  // namespace laam

@@ -7,10 +7,10 @@
 
 namespace laam {
 
-// z_nom(x, y) = the top of the highest layer k (of height layer_height, counted from the
-// part's bottom) whose mid-height cross-section contains (x, y); z_base where none does. Exact
-// for prismatic parts and layer-wise for tapers, holes and steps - what a layer-by-layer build
-// can make. Throws std::invalid_argument for layer_height <= 0.
+/// z_nom(x, y) = the top of the highest layer k (of height layer_height, counted from the
+/// part's bottom) whose mid-height cross-section contains (x, y); z_base where none does. Exact
+/// for prismatic parts and layer-wise for tapers, holes and steps - what a layer-by-layer build
+/// can make. Throws std::invalid_argument for layer_height <= 0.
 NominalSurface nominalTopSurface(const PartMesh& part, double layer_height, double z_base = 0.0);
 
 }  // namespace laam

@@ -10,26 +10,26 @@
 
 namespace laam {
 
-// Extrudes `section` from z0 to z1 (z1 > z0). The top face is the section scaled by top_scale
-// about (0, 0), which gives a tapered part for top_scale != 1. Caps are triangulated with CGAL's
-// constrained Delaunay triangulation; normals point outwards. Throws InvalidPolygon for an
-// invalid section and std::invalid_argument for z1 <= z0 or top_scale <= 0.
+/// Extrudes `section` from z0 to z1 (z1 > z0). The top face is the section scaled by top_scale
+/// about (0, 0), which gives a tapered part for top_scale != 1. Caps are triangulated with CGAL's
+/// constrained Delaunay triangulation; normals point outwards. Throws InvalidPolygon for an
+/// invalid section and std::invalid_argument for z1 <= z0 or top_scale <= 0.
 TriangleSoup extrudeSection(const PolygonWithHoles& section, double z0, double z1, double top_scale = 1.0);
 
-// sx x sy x sz block (the paper's part is 0.030 x 0.030 x 0.016).
+/// sx x sy x sz block (the paper's part is 0.030 x 0.030 x 0.016).
 TriangleSoup boxMesh(double sx, double sy, double sz);
-// Frustum: bottom sx x sy, top scaled by top_scale, height sz.
+/// Frustum: bottom sx x sy, top scaled by top_scale, height sz.
 TriangleSoup taperedBlockMesh(double sx, double sy, double sz, double top_scale);
-// Block with a centred rectangular through-hole hx x hy.
+/// Block with a centred rectangular through-hole hx x hy.
 TriangleSoup holedBlockMesh(double sx, double sy, double sz, double hx, double hy);
-// L-shaped block: the sx x sy footprint minus its +x,+y quadrant of size cx x cy, height sz.
+/// L-shaped block: the sx x sy footprint minus its +x,+y quadrant of size cx x cy, height sz.
 TriangleSoup lBlockMesh(double sx, double sy, double sz, double cx, double cy);
-// Two stacked extrusions: a base lower_section from 0 to z_step and upper_section from z_step to
-// z_top (upper_section inside lower_section): the section changes abruptly at z_step.
+/// Two stacked extrusions: a base lower_section from 0 to z_step and upper_section from z_step to
+/// z_top (upper_section inside lower_section): the section changes abruptly at z_step.
 TriangleSoup steppedMesh(const PolygonWithHoles& lower_section, const PolygonWithHoles& upper_section,
                          double z_step, double z_top);
 
-// The L footprint used by lBlockMesh (CCW).
+/// The L footprint used by lBlockMesh (CCW).
 PolygonWithHoles lSection(double sx, double sy, double cx, double cy);
 
 }  // namespace laam

@@ -10,14 +10,17 @@
 
 namespace laam {
 
+/// A scanned point cloud, x y z in metres.
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
+/// Step 1's filters: voxel-grid down-sampling and statistical outlier removal.
 struct FilterParams {
   double voxel_size = 0.0003;     // m, voxel edge; <= 0 disables down-sampling (authors: 0.3 mm)
   int outlier_mean_k = 20;        // neighbours for statistical outlier removal; 0 disables it
   double outlier_stddev = 2.0;    // dimensionless: keep points within mean + k*stddev distance
 };
 
+/// How many points each filter stage received, dropped and kept.
 struct FilterStats {
   std::size_t input = 0;        // points received
   std::size_t non_finite = 0;   // NaN / inf points dropped
@@ -26,16 +29,16 @@ struct FilterStats {
   std::size_t output = 0;       // points returned
 };
 
-// Drops non-finite points. Never returns a cloud containing NaN or inf.
+/// Drops non-finite points. Never returns a cloud containing NaN or inf.
 Cloud::Ptr removeNonFinite(const Cloud& input, std::size_t* dropped = nullptr);
 
-// Centroid voxel grid (pcl::VoxelGrid). Requires voxel_size > 0.
+/// Centroid voxel grid (pcl::VoxelGrid). Requires voxel_size > 0.
 Cloud::Ptr voxelDownsample(const Cloud& input, double voxel_size);
 
-// pcl::StatisticalOutlierRemoval; returns the input unchanged when it has too few points.
+/// pcl::StatisticalOutlierRemoval; returns the input unchanged when it has too few points.
 Cloud::Ptr removeOutliers(const Cloud& input, int mean_k, double stddev, std::size_t* removed = nullptr);
 
-// The whole step: non-finite removal, voxel grid, outlier removal.
+/// The whole step: non-finite removal, voxel grid, outlier removal.
 Cloud::Ptr filterCloud(const Cloud& input, const FilterParams& params, FilterStats* stats = nullptr);
 
 }  // namespace laam

@@ -12,23 +12,27 @@
 
 namespace laam {
 
+/// DBSCAN's neighbourhood radius (m) and density threshold.
 struct DbscanParams {
   double eps = 0.0008;  // m, neighbourhood radius (authors: 0.8 mm)
   int min_pts = 10;     // points within eps, itself included, for a core point (authors: 10)
 };
 
+/// A point's role in DBSCAN: noise, core or border.
 enum class PointKind { Noise, Core, Border };
 
+/// Per-point cluster labels and kinds, and the number of clusters.
 struct DbscanResult {
   static constexpr int kNoise = -1;
   std::vector<int> labels;        // per input point: cluster id or kNoise
   std::vector<PointKind> kinds;   // per input point
   int cluster_count = 0;
 
-  // Indices of the points of one cluster (core and border), in input order.
+  /// Indices of the points of one cluster (core and border), in input order.
   std::vector<int> members(int cluster, bool core_only = false) const;
 };
 
+/// Clusters the 2-D points (step 3); deterministic labels, see above.
 DbscanResult dbscan(const std::vector<Point2>& points, const DbscanParams& params);
 
 }  // namespace laam

@@ -8,15 +8,18 @@
 
 namespace laam {
 
+/// Inside and boundary-distance tests against a fixed cross-section (CGAL exact predicates).
 class SectionQuery {
  public:
+  /// Prepares the queries for a section of one or more polygons (m).
   explicit SectionQuery(const std::vector<PolygonWithHoles>& section);
+  /// Prepares the queries for a single polygon (m).
   explicit SectionQuery(const PolygonWithHoles& section) : SectionQuery(std::vector<PolygonWithHoles>{section}) {}
 
-  // Inside an outer ring or on its boundary, and not strictly inside one of its holes: a
-  // measured point on the rim of the part belongs to it. CGAL's exact predicates on doubles.
+  /// Inside an outer ring or on its boundary, and not strictly inside one of its holes: a
+  /// measured point on the rim of the part belongs to it. CGAL's exact predicates on doubles.
   bool contains(double x, double y) const;
-  // Distance to the nearest edge of any ring, m.
+  /// Distance to the nearest edge of any ring, m.
   double boundaryDistance(double x, double y) const;
 
  private:

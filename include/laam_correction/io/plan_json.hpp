@@ -8,10 +8,11 @@
 
 namespace laam {
 
+/// The plan as JSON (metres, seconds; docs/file_formats.md), with the parameters and section it was made with.
 nlohmann::json planToJson(const CorrectionPlan& plan, const PlannerParams& params,
                           const PolygonWithHoles& cross_section);
 
-// Writes atomically (temporary file, then rename) so that a failure never leaves a partial file.
+/// Writes atomically (temporary file, then rename) so that a failure never leaves a partial file.
 void writeFileAtomically(const std::string& path, const std::string& contents);
 
 }  // namespace laam

@@ -9,8 +9,9 @@
 
 namespace laam {
 
-// Throws IoError (cloud_io.hpp) or InvalidPolygon (deposition_region.hpp) with a one-line reason.
+/// Throws IoError (cloud_io.hpp) or InvalidPolygon (deposition_region.hpp) with a one-line reason.
 PolygonWithHoles loadPolygonFile(const std::string& path);
+/// Parses a cross-section from JSON text (the format above); throws like loadPolygonFile.
 PolygonWithHoles parsePolygonJson(const std::string& text);
 
 }  // namespace laam

@@ -23,6 +23,7 @@
 
 namespace laam {
 
+/// Every parameter of the correction planner (Fig. 7), SI units; defaults are the paper's / authors' values.
 struct PlannerParams {
   FilterParams filter;           // voxel grid and outlier removal
   DbscanParams dbscan;           // eps (m), min_pts
@@ -74,17 +75,18 @@ struct PlannerParams {
                                  // stack on the same edge of the region
 };
 
-// assembleToolPath in `stride` passes: pass r takes the grid's lines r, r + stride, ...; the
-// passes are joined by laser-off travel. stride 1 is assembleToolPath itself.
+/// assembleToolPath in `stride` passes: pass r takes the grid's lines r, r + stride, ...; the
+/// passes are joined by laser-off travel. stride 1 is assembleToolPath itself.
 ToolPath assembleInterleaved(const ZigzagGrid& grid, const std::vector<PolygonWithHoles>& region,
                              const AssemblyParams& params, int stride);
 
-// Shortens every track (maximal run of consecutive laser-on segments) of `path` by `trim` (m) at
-// both ends; the cut-off parts become laser-off travel. A track not longer than
-// 2 trim + min_length becomes travel altogether. Segment order and end points are kept; the new
-// laser-off pieces move at travel_speed (m/s; <= 0 keeps the segment's speed).
+/// Shortens every track (maximal run of consecutive laser-on segments) of `path` by `trim` (m) at
+/// both ends; the cut-off parts become laser-off travel. A track not longer than
+/// 2 trim + min_length becomes travel altogether. Segment order and end points are kept; the new
+/// laser-off pieces move at travel_speed (m/s; <= 0 keeps the segment's speed).
 void trimTrackEnds(ToolPath& path, double trim, double min_length = 0.0, double travel_speed = 0.0);
 
+/// One DBSCAN cluster of a layer and its hull.
 struct ClusterInfo {
   int id = 0;
   int size = 0;        // core + border points
@@ -93,6 +95,7 @@ struct ClusterInfo {
   std::vector<Ring> dents;  // hulls of below-plane areas enclosed by this bulge: holes of it
 };
 
+/// One correction layer: the points above its reference plane, clusters, region and tool path.
 struct LayerPlan {
   int index = 0;                 // 0-based correction layer
   double z_ref = 0.0;            // m, reference plane of this layer
@@ -107,10 +110,12 @@ struct LayerPlan {
   double hull_area = 0.0;        // m^2, cross-section area not in the region (bulges)
 };
 
+/// Wall time of each planner stage (s), to compare with the paper's 3.06 s per layer.
 struct StageTimes {
   double filter = 0, slice = 0, dbscan = 0, hull = 0, region = 0, toolpath = 0, total = 0;  // s
 };
 
+/// The planner's result for one scan: statistics, delta h, the correction layers and their tool path.
 struct CorrectionPlan {
   FilterStats filter_stats;
   std::size_t points_inside = 0;  // filtered points inside the cross-section
@@ -128,25 +133,26 @@ struct CorrectionPlan {
   std::vector<std::string> warnings;
 };
 
+/// Parameters or input the planner cannot use; what() is one line with the reason.
 class PlanningError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
 
-// The band of the given width along every edge of the section (both sides of each edge, square
-// at the corners), as rings to subtract from the section: section minus these rings is the
-// section shrunk by `width` (m). Empty for width <= 0.
+/// The band of the given width along every edge of the section (both sides of each edge, square
+/// at the corners), as rings to subtract from the section: section minus these rings is the
+/// section shrunk by `width` (m). Empty for width <= 0.
 std::vector<Ring> boundaryBand(const PolygonWithHoles& section, double width);
 
-// Number of correction layers K for a peak-to-valley delta_h and layer height h.
+/// Number of correction layers K for a peak-to-valley delta_h and layer height h.
 int correctionLayerCount(double delta_h, double layer_height);
 
-// Plans one correction layer on an already filtered cloud (steps 2-8).
+/// Plans one correction layer on an already filtered cloud (steps 2-8).
 LayerPlan planLayer(const Cloud& filtered, const PolygonWithHoles& cross_section, double z_ref,
                     int index, const PlannerParams& params, StageTimes* times = nullptr);
 
-// The whole pipeline. Throws PlanningError (empty cloud, no finite point, no point inside the
-// cross-section, too many layers, grid not covering the region) and InvalidPolygon.
+/// The whole pipeline. Throws PlanningError (empty cloud, no finite point, no point inside the
+/// cross-section, too many layers, grid not covering the region) and InvalidPolygon.
 CorrectionPlan planCorrection(const Cloud& scan, const PolygonWithHoles& cross_section,
                               const PlannerParams& params);
 

@@ -13,18 +13,19 @@
 
 namespace laam {
 
+/// One piece of a grid line, from a to b (m), with the laser on or off.
 struct LinePiece {
   Point2 a;
   Point2 b;
   bool laser_on = false;
 };
 
-// Pieces cover a..b in order, consecutive pieces have different labels.
+/// Pieces cover a..b in order, consecutive pieces have different labels.
 std::vector<LinePiece> segmentLine(const Point2& a, const Point2& b,
                                    const std::vector<PolygonWithHoles>& region);
 
-// Exact point-in-region test used for labelling: true when strictly inside an outer ring and
-// strictly outside each of its holes.
+/// Exact point-in-region test used for labelling: true when strictly inside an outer ring and
+/// strictly outside each of its holes.
 bool strictlyInsideRegion(const Point2& p, const std::vector<PolygonWithHoles>& region);
 
 }  // namespace laam

@@ -9,7 +9,7 @@
 
 namespace laam {
 
-// Points with z strictly greater than z_ref, projected to (x, y). Order of the input is kept.
+/// Points with z strictly greater than z_ref, projected to (x, y). Order of the input is kept.
 std::vector<Point2> sliceAbove(const Cloud& cloud, double z_ref);
 
 }  // namespace laam

@@ -8,6 +8,7 @@
 
 namespace laam {
 
+/// One straight move of the TCP, laser on or off, at a given speed.
 struct ToolSegment {
   Point3 start = Point3::Zero();  // m, workpiece frame
   Point3 end = Point3::Zero();    // m, workpiece frame
@@ -16,10 +17,13 @@ struct ToolSegment {
   double speed = 0.02;            // m/s along the segment (Table 1: 20 mm/s printing)
 };
 
+/// The ordered moves of one or more layers.
 struct ToolPath {
   std::vector<ToolSegment> segments;
 
+  /// Total length of the laser-on segments (m).
   double laserOnLength() const;   // m
+  /// Total length of the laser-off (travel) segments (m).
   double laserOffLength() const;  // m
 };
 

@@ -11,6 +11,7 @@
 
 namespace laam {
 
+/// Height, layer index and speeds of the segments a layer's pieces become.
 struct AssemblyParams {
   double z = 0.0;              // m, height of the nozzle focus for this layer
   int layer = 0;               // layer index stored in every segment
@@ -21,7 +22,7 @@ struct AssemblyParams {
                                // deposit smaller than the melt pool only adds a bump)
 };
 
-// Segments every line against the region and joins them into one path.
+/// Segments every line against the region and joins them into one path.
 ToolPath assembleToolPath(const ZigzagGrid& grid, const std::vector<PolygonWithHoles>& region,
                           const AssemblyParams& params);
 

@@ -14,25 +14,28 @@
 
 namespace laam {
 
+/// The zigzag grid of lines along (dx, dy), dx apart, indices -nl..nl (the authors' parameters).
 struct ZigzagParams {
   double dx = 0.001;  // m
   double dy = 1.0;    // m (sign sets the diagonal; must not be 0)
   int nl = 150;       // lines each side of the origin
 };
 
+/// One line of the grid clipped to the box, a to b (m).
 struct GridLine {
   int k = 0;  // index in -nl..nl
   Point2 a;   // start, on the boundary of the clipping box
   Point2 b;   // end
 };
 
+/// The lines of the grid that cross the clipping box.
 struct ZigzagGrid {
   std::vector<GridLine> lines;  // lines that cross the box, ordered by k, all pointing along (dx, dy)
   bool covers_box = false;      // false when k = -nl..nl cannot reach every corner of the box
 };
 
-// Lines of the grid anchored at origin, clipped to the axis-aligned box [min, max].
-// Throws std::invalid_argument for dx <= 0, dy == 0, nl < 0 or a non-finite value.
+/// Lines of the grid anchored at origin, clipped to the axis-aligned box [min, max].
+/// Throws std::invalid_argument for dx <= 0, dy == 0, nl < 0 or a non-finite value.
 ZigzagGrid zigzagGrid(const ZigzagParams& params, const Point2& origin, const Point2& box_min,
                       const Point2& box_max);
 

@@ -10,10 +10,11 @@
 
 namespace laam {
 
+/// Draws the plan, one panel_size_px panel per correction layer (a single panel when there is none).
 cv::Mat drawPlan(const CorrectionPlan& plan, const PolygonWithHoles& cross_section,
                  int panel_size_px = 600);
 
-// Encodes as PNG and writes atomically. Throws IoError.
+/// Encodes as PNG and writes atomically. Throws IoError.
 void writePlanImage(const std::string& path, const CorrectionPlan& plan,
                     const PolygonWithHoles& cross_section);
 

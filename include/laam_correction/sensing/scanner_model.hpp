@@ -19,32 +19,40 @@
 
 namespace laam {
 
-// The surface the sensor looks at, z = height(x, y) in a world frame (e.g. workpiece).
+/// The surface the sensor looks at, z = height(x, y) in a world frame (e.g. workpiece).
 class HeightField {
  public:
+  /// Virtual: fields are used through the base.
   virtual ~HeightField() = default;
+  /// Surface height at (x, y), m.
   virtual double height(double x, double y) const = 0;  // m
+  /// Lower bound of height() everywhere (m).
   virtual double minZ() const = 0;                      // m, lower bound of height()
+  /// Upper bound of height() everywhere (m).
   virtual double maxZ() const = 0;                      // m, upper bound of height()
-  // m, an upper bound of height() over the box [x0, x1] x [y0, y1] (x0 <= x1, y0 <= y1); never
-  // below the true maximum. The ray caster skips every stretch of a ray that stays above it
-  // (empty-space skipping); the default, the global maxZ(), skips nothing inside the band.
+  /// m, an upper bound of height() over the box [x0, x1] x [y0, y1] (x0 <= x1, y0 <= y1); never
+  /// below the true maximum. The ray caster skips every stretch of a ray that stays above it
+  /// (empty-space skipping); the default, the global maxZ(), skips nothing inside the band.
   virtual double maxZIn(double /*x0*/, double /*y0*/, double /*x1*/, double /*y1*/) const { return maxZ(); }
 };
 
-// A view of a row-major height grid (a HeightGrid or the data of a laam_correction/HeightMap
-// message, without copying); caches its z bounds and a max-height pyramid at construction (one
-// pass over the grid, a third more floats than it). The data must outlive it.
+/// A view of a row-major height grid (a HeightGrid or the data of a laam_correction/HeightMap
+/// message, without copying); caches its z bounds and a max-height pyramid at construction (one
+/// pass over the grid, a third more floats than it). The data must outlive it.
 class GridHeightField final : public HeightField {
  public:
+  /// A view of a HeightGrid (which must outlive it).
   explicit GridHeightField(const HeightGrid& grid);
+  /// A view of raw row-major heights (m) with the grid's cell size and origin (m).
   GridHeightField(const float* z, int width, int height, double resolution, double origin_x, double origin_y);
-  // Bilinear, clamped to the nearest edge outside: the same arithmetic as sampleHeightGrid(),
-  // defined where the ray caster can inline it.
+  /// Bilinear, clamped to the nearest edge outside: the same arithmetic as sampleHeightGrid(),
+  /// defined where the ray caster can inline it.
   double height(double x, double y) const override;
+  /// The grid's lowest height (m).
   double minZ() const override { return min_; }
+  /// The grid's highest height (m).
   double maxZ() const override { return max_; }
-  // From the pyramid: the max over at most 2 x 2 cells of the coarsest level that covers the box.
+  /// From the pyramid: the max over at most 2 x 2 cells of the coarsest level that covers the box.
   double maxZIn(double x0, double y0, double x1, double y1) const override;
 
  private:
@@ -59,13 +67,17 @@ class GridHeightField final : public HeightField {
   std::vector<Level> levels_;  // level 0 = one cell per bilinear patch (2 x 2 grid nodes)
 };
 
-// A plate at plate_z with a sphere of the given radius and centre on it (calibration target;
-// only the upper half can be seen from above).
+/// A plate at plate_z with a sphere of the given radius and centre on it (calibration target;
+/// only the upper half can be seen from above).
 class SphereOnPlate : public HeightField {
  public:
+  /// A sphere centred at centre (m) with radius (m) resting on a plate at plate_z (m).
   SphereOnPlate(const Eigen::Vector3d& centre, double radius, double plate_z);
+  /// The plate, or the sphere's upper half where it is higher (m).
   double height(double x, double y) const override;
+  /// The plate's height (m).
   double minZ() const override { return plate_z_; }
+  /// The sphere's top, or the plate if higher (m).
   double maxZ() const override { return std::max(plate_z_, centre_.z() + radius_); }
 
  private:
@@ -73,6 +85,7 @@ class SphereOnPlate : public HeightField {
   double radius_, plate_z_;
 };
 
+/// The line scanner (scanCONTROL 2950-50): resolution, range, field of view, noise and faults.
 struct ScannerParams {
   int resolution = 640;              // points per profile: 160..1280 in steps of 160
   double z_start = 0.070;            // m, start of the measuring range
@@ -100,35 +113,41 @@ struct ScannerParams {
   std::uint32_t seed = 1;
 };
 
+/// Why a profile point is what it is (the simulation's ground truth).
 enum class PointStatus : std::uint8_t { Valid, NoHit, OutOfRange, Occluded, Dropout, Spatter };
 
-// One profile in the sensor frame; x and z are +inf where the sensor reports nothing.
+/// One profile in the sensor frame; x and z are +inf where the sensor reports nothing.
 struct Profile {
   std::vector<float> x, z, intensity;  // m, m, 0..1023 (as the sensor's 10-bit intensity)
   std::vector<PointStatus> status;     // why each point is what it is (ground truth)
+  /// How many points of the profile have status s.
   std::size_t count(PointStatus s) const;
 };
 
-// Accepted resolutions: 160, 320, ..., 1280.
+/// Accepted resolutions: 160, 320, ..., 1280.
 std::vector<std::uint32_t> availableResolutions();
+/// True for a resolution the sensor accepts (160, 320, ..., 1280).
 bool isValidResolution(int points);
 
+/// Simulates one scanner profile by ray casting a HeightField from a sensor pose.
 class ScannerModel {
  public:
-  // Throws std::invalid_argument for an invalid resolution or inconsistent geometry.
+  /// Throws std::invalid_argument for an invalid resolution or inconsistent geometry.
   explicit ScannerModel(const ScannerParams& params);
 
+  /// The parameters in use.
   const ScannerParams& params() const { return params_; }
+  /// Changes the points per profile.
   void setResolution(int points);  // throws std::invalid_argument if not accepted
 
-  // Line length at distance z (m).
+  /// Line length at distance z (m).
   double lineWidth(double z) const;
 
-  // Ray-casts one profile; world_T_sensor places the sensor frame in the height field's frame.
-  // Reuses out's buffers.
+  /// Ray-casts one profile; world_T_sensor places the sensor frame in the height field's frame.
+  /// Reuses out's buffers.
   void scan(const HeightField& surface, const Eigen::Isometry3d& world_T_sensor, Profile& out);
 
-  // Same without faults or noise: the true intersection (for tests and ground truth).
+  /// Same without faults or noise: the true intersection (for tests and ground truth).
   void scanIdeal(const HeightField& surface, const Eigen::Isometry3d& world_T_sensor, Profile& out);
 
  private:

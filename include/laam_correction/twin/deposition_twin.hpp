@@ -24,11 +24,11 @@
 
 namespace laam {
 
-// Bilinear height of a row-major grid at (x, y), clamped to the nearest edge outside (m).
+/// Bilinear height of a row-major grid at (x, y), clamped to the nearest edge outside (m).
 double sampleHeightGrid(const float* z, int width, int height, double resolution, double origin_x,
                         double origin_y, double x, double y);
 
-// Regular grid of surface heights; row-major (y rows, x columns), like laam_correction/HeightMap.
+/// Regular grid of surface heights; row-major (y rows, x columns), like laam_correction/HeightMap.
 struct HeightGrid {
   double resolution = 1e-4;  // m per cell
   int width = 0;             // cells along x
@@ -37,22 +37,30 @@ struct HeightGrid {
   double origin_y = 0.0;     // m, y of the centre of cell (0, 0)
   std::vector<float> z;      // m, width * height values
 
+  /// Height of cell (ix, iy), m (no bounds check).
   float& at(int ix, int iy) { return z[static_cast<std::size_t>(iy) * width + ix]; }
+  /// Height of cell (ix, iy), m (no bounds check).
   float at(int ix, int iy) const { return z[static_cast<std::size_t>(iy) * width + ix]; }
+  /// x of the centre of column ix, m.
   double cellX(int ix) const { return origin_x + ix * resolution; }
+  /// y of the centre of row iy, m.
   double cellY(int iy) const { return origin_y + iy * resolution; }
+  /// True for a grid without cells.
   bool empty() const { return width <= 0 || height <= 0; }
-  // Bilinear height at (x, y); outside the grid the nearest edge value (clamped).
+  /// Bilinear height at (x, y); outside the grid the nearest edge value (clamped).
   double sample(double x, double y) const;
+  /// Lowest height in the grid, m.
   double minZ() const;
+  /// Highest height in the grid, m.
   double maxZ() const;
 };
 
-// A flat grid covering [x_min, x_max] x [y_min, y_max] at height z0.
-// Throws std::invalid_argument for resolution <= 0, an empty or non-finite box.
+/// A flat grid covering [x_min, x_max] x [y_min, y_max] at height z0.
+/// Throws std::invalid_argument for resolution <= 0, an empty or non-finite box.
 HeightGrid makeHeightGrid(double x_min, double x_max, double y_min, double y_max, double resolution,
                           double z0 = 0.0);
 
+/// The deposition model's parameters (Table 1 and calibrated values), SI units.
 struct DepositionParams {
   double powder_mass_flow = 7.7e-3 / 60.0;  // kg/s (Table 1: 7.7 g/min)
   double density = 8190.0;                  // kg/m^3 (Inconel 718, 8.19 g/cm^3)
@@ -78,25 +86,31 @@ struct DepositionParams {
   std::uint32_t seed = 1;                   // powder-flow fluctuation seed
 };
 
-// Nominal volumetric deposition rate m_dot / rho * eta, m^3/s.
+/// Nominal volumetric deposition rate m_dot / rho * eta, m^3/s.
 double nominalDepositionRate(const DepositionParams& p);
 
+/// The digital twin of the deposition: a height map the laser TCP's moves build up.
 class DepositionTwin {
  public:
-  // Throws std::invalid_argument for an empty grid or a non-physical parameter.
+  /// Throws std::invalid_argument for an empty grid or a non-physical parameter.
   DepositionTwin(HeightGrid initial, const DepositionParams& params);
 
-  // The laser is on while the TCP moves linearly from a (time t0) to b (time t1); t1 >= t0.
-  // Dwell is a = b. Positions are laser TCP positions in the workpiece frame (m, s).
+  /// The laser is on while the TCP moves linearly from a (time t0) to b (time t1); t1 >= t0.
+  /// Dwell is a = b. Positions are laser TCP positions in the workpiece frame (m, s).
   void depositMove(const Point3& a, const Point3& b, double t0, double t1);
 
-  // Laser off for a while: only lets heat decay / flow fluctuation evolve (s).
+  /// Laser off for a while: only lets heat decay / flow fluctuation evolve (s).
   void idleUntil(double t);
 
+  /// The current height map.
   const HeightGrid& map() const { return map_; }
+  /// The parameters it was built with.
   const DepositionParams& params() const { return params_; }
+  /// Volume deposited since construction or reset (m^3).
   double depositedVolume() const { return deposited_; }  // m^3 since construction / reset
+  /// Time of the last deposit or idle (s).
   double time() const { return time_; }                  // s, time of the last deposit / idle
+  /// Starts again from an initial map (heat and flow state cleared).
   void reset(HeightGrid initial);
 
  private:
@@ -123,29 +137,29 @@ class DepositionTwin {
   std::vector<std::size_t> pool_cells_;  // scratch
 };
 
-// Nominal part top as a height function z(x, y), m.
+/// Nominal part top as a height function z(x, y), m.
 using NominalSurface = std::function<double(double x, double y)>;
 
-// A prism: z_base + height inside the cross-section, z_base outside.
+/// A prism: z_base + height inside the cross-section, z_base outside.
 NominalSurface nominalPrism(const PolygonWithHoles& section, double z_base, double height);
 
-// Integrated absolute volume error  sum |z_map - z_nominal| * cell area  over the whole map, m^3.
+/// Integrated absolute volume error  sum |z_map - z_nominal| * cell area  over the whole map, m^3.
 double absoluteVolumeError(const HeightGrid& map, const NominalSurface& nominal);
 
-// Robot motion with fine points at both ends of every laser-on segment (ABB "fine" zones):
-// trapezoidal speed profile and a settling dwell with the laser on at each fine point.
+/// Robot motion with fine points at both ends of every laser-on segment (ABB "fine" zones):
+/// trapezoidal speed profile and a settling dwell with the laser on at each fine point.
 struct MotionProfile {
   double acceleration = 0.5;     // m/s^2, effective path acceleration/deceleration (calibrated)
   double fine_point_dwell = 0.025; // s (calibrated), dwell with the laser on at each end of a laser-on segment
   double travel_speed = 0.05;    // m/s, laser-off moves (used for time only)
 };
 
-// Deposits one tool path on the twin starting at time t (s); returns the end time (s).
-// Laser-on segments deposit, laser-off segments only advance time.
+/// Deposits one tool path on the twin starting at time t (s); returns the end time (s).
+/// Laser-on segments deposit, laser-off segments only advance time.
 double executeToolPath(DepositionTwin& twin, const ToolPath& path, const MotionProfile& motion, double t);
 
-// The paper's open-loop build (Sec. 4.1): a block of the given cross-section, nominal zigzag
-// layers (laam::zigzagGrid + laam::assembleToolPath), no correction.
+/// The paper's open-loop build (Sec. 4.1): a block of the given cross-section, nominal zigzag
+/// layers (laam::zigzagGrid + laam::assembleToolPath), no correction.
 struct OpenLoopBuild {
   PolygonWithHoles section = makeRectangle(0.0, 0.0, 0.030, 0.030);  // m, workpiece frame
   int layers = 32;
@@ -157,6 +171,7 @@ struct OpenLoopBuild {
   double inter_layer_time = 5.0; // s, laser off between layers (heat decays)
 };
 
+/// The open-loop build's final map, volume error and times.
 struct OpenLoopResult {
   HeightGrid map;
   double volume_error = 0.0;      // m^3, integrated absolute error against the nominal block
@@ -165,9 +180,10 @@ struct OpenLoopResult {
   double build_time = 0.0;        // s
 };
 
-// Layer n (0-based) of the nominal build; the TCP (working plane) is at z = n * layer_height.
+/// Layer n (0-based) of the nominal build; the TCP (working plane) is at z = n * layer_height.
 ToolPath nominalLayer(const OpenLoopBuild& build, int layer);
 
+/// Builds the open-loop block on a fresh twin (the run the twin is calibrated against).
 OpenLoopResult simulateOpenLoopBuild(const OpenLoopBuild& build, const DepositionParams& deposition,
                                      const MotionProfile& motion);
 

@@ -17,24 +17,26 @@
 
 namespace laam {
 
+/// How the offline twin moves through RAPID: the program's options and the controller model.
 struct RapidMotion {
   RapidPrintOptions program;     // tool, work object, speeds, zone (the cell: config/bridge.yaml)
   rapid::MotionConfig controller;  // the emulator's motion model (cell.launch: 0.5 m/s^2, 25 ms settle)
   double sample_period = 0.02;   // s, TCP samples for the twin (the cell: one per EGM message, 50 Hz)
   double max_program_time = 3600.0;  // s of controller time; a program running longer is an error
+  /// The simulated cell's values (cell.launch, config/bridge.yaml).
   RapidMotion();                 // the simulated cell's values (cell.launch, config/bridge.yaml)
 };
 
-// The digital outputs the print program uses (laser, then process outputs).
+/// The digital outputs the print program uses (laser, then process outputs).
 std::vector<std::string> rapidSignals(const RapidMotion& motion);
-// A controller task with the motion model and signals of `motion`, robot at its initial joints.
+/// A controller task with the motion model and signals of `motion`, robot at its initial joints.
 std::unique_ptr<rapid::RapidTask> makeRapidTask(const RapidMotion& motion);
 
-// Runs `path` through RAPID on a controller clock starting at t (s, the twin's clock) and
-// returns the end time. The robot starts where the previous call left it (`task` keeps the
-// joint state between calls); pass the same task for every layer of a build.
-// Throws std::invalid_argument (empty or unwritable path), std::runtime_error (the program
-// fails on the controller, e.g. a target out of reach, or exceeds max_program_time).
+/// Runs `path` through RAPID on a controller clock starting at t (s, the twin's clock) and
+/// returns the end time. The robot starts where the previous call left it (`task` keeps the
+/// joint state between calls); pass the same task for every layer of a build.
+/// Throws std::invalid_argument (empty or unwritable path), std::runtime_error (the program
+/// fails on the controller, e.g. a target out of reach, or exceeds max_program_time).
 double executeToolPathThroughRapid(DepositionTwin& twin, rapid::RapidTask& task, const ToolPath& path,
                                    const RapidMotion& motion, double t);
 

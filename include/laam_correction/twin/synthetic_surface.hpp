@@ -10,12 +10,14 @@
 
 namespace laam {
 
+/// A Gaussian bulge (height > 0) or dent (< 0) on the synthetic surface, m.
 struct Bump {
   double x = 0, y = 0;    // m, centre
   double height = 0;      // m, positive: bulge, negative: dent
   double sigma = 0.002;   // m, Gaussian radius
 };
 
+/// A synthetic part top: size, saddle, bumps, sampling and noise (m).
 struct SyntheticSurfaceParams {
   double size_x = 0.030, size_y = 0.030;  // m, part top
   double base_z = 0.0;                    // m, nominal surface height
@@ -26,6 +28,7 @@ struct SyntheticSurfaceParams {
   std::uint32_t seed = 1;
 };
 
+/// Samples the synthetic surface on a grid with Gaussian noise (x y z, m).
 Cloud::Ptr syntheticSurface(const SyntheticSurfaceParams& params);
 
 }  // namespace laam

@@ -14,35 +14,42 @@
 
 namespace laam {
 
+/// Feeds the twin from a stream of TCP samples and laser events, as the cell's ProcessTwin gets them.
 class TwinFollower {
  public:
+  /// What sample() did with a sample.
   enum class Sample { Accepted, Ignored, TimeJumpedBack };
 
-  // `twin` must outlive the follower. `max_gap`: a sample interval longer than this with the
-  // laser on is still deposited along the chord (the best estimate) but counted as a gap
-  // (longGaps()): the caller should warn, the path there is not known.
-  // Throws std::invalid_argument for a null twin or max_gap <= 0.
+  /// `twin` must outlive the follower. `max_gap`: a sample interval longer than this with the
+  /// laser on is still deposited along the chord (the best estimate) but counted as a gap
+  /// (longGaps()): the caller should warn, the path there is not known.
+  /// Throws std::invalid_argument for a null twin or max_gap <= 0.
   TwinFollower(DepositionTwin* twin, double max_gap);
 
-  // The laser output switched at time t. Events may come in any order relative to samples of
-  // later times; an event older than the interval already deposited cannot act any more
-  // (counted in lateEvents()).
+  /// The laser output switched at time t. Events may come in any order relative to samples of
+  /// later times; an event older than the interval already deposited cannot act any more
+  /// (counted in lateEvents()).
   void laserEvent(double t, bool on);
 
-  // A TCP position at time t. A time equal to the last sample's is ignored; an earlier time
-  // (simulation restarted) drops the pending path and events and starts again from here.
+  /// A TCP position at time t. A time equal to the last sample's is ignored; an earlier time
+  /// (simulation restarted) drops the pending path and events and starts again from here.
   Sample sample(double t, const Point3& p);
 
-  // Deposit the last pending interval (end of a stream, offline use).
+  /// Deposit the last pending interval (end of a stream, offline use).
   void flush();
 
-  // Forget samples and events (the twin itself is not touched).
+  /// Forget samples and events (the twin itself is not touched).
   void reset();
 
+  /// Laser state at time t (s) from the events received.
   bool laserOnAt(double t) const;
+  /// Intervals longer than max_gap deposited with the laser on (the path there is a guess).
   int longGaps() const { return long_gaps_; }
+  /// Longest interval deposited with the laser on (s).
   double longestGap() const { return longest_gap_; }  // s, longest interval deposited with the laser on
+  /// Laser events that came too late to act.
   int lateEvents() const { return late_events_; }
+  /// End of the deposited stretch (s); -inf before the first interval.
   double depositedUntil() const { return deposited_until_; }  // s, -inf before the first interval
 
  private:
