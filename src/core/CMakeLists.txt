@@ -47,10 +47,17 @@ set(LAAM_CORE_CELL
   cell/build_goal.cpp
   cell/build_progress.cpp
   cell/scan_pass.cpp
-  cell/operation_gate.cpp)
+  cell/operation_gate.cpp
+  cell/experiment.cpp)
 set(LAAM_CORE_REPORT
+  report/colour_map.cpp
+  report/text_format.cpp
+  report/build_folder.cpp
+  report/comparison_table.cpp
   report/build_figures.cpp
-  report/plan_image.cpp)
+  report/experiment_report.cpp
+  report/plan_image.cpp
+  report/plan_summary.cpp)
 set(LAAM_CORE_IO
   io/cloud_io.cpp
   io/polygon_io.cpp
