@@ -1,4 +1,5 @@
-# laam_core: the ROS-free algorithm library (PCL, CGAL, Eigen, OpenCV, nanoflann, nlohmann_json).
+# laam_core: the ROS-free algorithm library (PCL, CGAL, Eigen, OpenCV, nanoflann, nlohmann_json,
+# yaml-cpp).
 # Sources by domain; each domain's headers are in include/laam_correction/<domain>/.
 set(LAAM_CORE_GEOMETRY
   geometry/geometry_types.cpp
@@ -61,7 +62,8 @@ set(LAAM_CORE_REPORT
 set(LAAM_CORE_IO
   io/cloud_io.cpp
   io/polygon_io.cpp
-  io/plan_json.cpp)
+  io/plan_json.cpp
+  io/hand_eye_io.cpp)
 
 add_library(laam_core
   ${LAAM_CORE_GEOMETRY} ${LAAM_CORE_PLANNER} ${LAAM_CORE_CAD} ${LAAM_CORE_TWIN}
@@ -71,7 +73,7 @@ target_include_directories(laam_core PUBLIC
 target_compile_definitions(laam_core PUBLIC ${PCL_DEFINITIONS})
 target_compile_options(laam_core PRIVATE ${LAAM_WARNINGS})
 target_link_libraries(laam_core PUBLIC
-  ${PCL_LIBRARIES} CGAL::CGAL ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+  ${PCL_LIBRARIES} CGAL::CGAL ${OpenCV_LIBS} nlohmann_json::nlohmann_json yaml-cpp)
 
 # laam_abb: the ROS-free client side of the controller (RWS 1.0 over libcurl, EGM over UDP) and
 # the program runner the RapidBridge nodelet builds (validation and RAPID from laam_core).

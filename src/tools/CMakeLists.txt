@@ -6,7 +6,6 @@ foreach(tool ${LAAM_TOOLS})
   target_link_libraries(${tool} laam_core Boost::program_options)
 endforeach()
 target_link_libraries(laam_experiment yaml-cpp)
-target_link_libraries(calibrate_hand_eye yaml-cpp)
 
 add_executable(abb_controller_emulator abb_controller_emulator.cpp)
 target_compile_options(abb_controller_emulator PRIVATE ${LAAM_WARNINGS})

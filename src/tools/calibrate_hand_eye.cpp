@@ -9,29 +9,14 @@
 // profile in the sensor frame (y = 0). The initial guess (CAD) is read from a hand_eye.yaml;
 // the result is written in the same format. Exit code 0 on success, 1 on bad input, 2 when the
 // pose set is degenerate (nothing is written then).
-#include <yaml-cpp/yaml.h>
-
 #include <boost/program_options.hpp>
-#include <fstream>
-#include <iomanip>
 #include <iostream>
-#include <nlohmann/json.hpp>
 
+#include "laam_correction/io/cloud_io.hpp"
+#include "laam_correction/io/hand_eye_io.hpp"
 #include "laam_correction/sensing/hand_eye.hpp"
 
 namespace po = boost::program_options;
-
-namespace {
-
-laam::Pose readHandEyeYaml(const std::string& path) {
-  const YAML::Node he = YAML::LoadFile(path)["hand_eye"];
-  if (!he) throw std::runtime_error(path + ": no 'hand_eye' key");
-  const auto t = he["translation"], r = he["rotation"];
-  return laam::makePose(Eigen::Vector3d(t["x"].as<double>(), t["y"].as<double>(), t["z"].as<double>()),
-                        r["x"].as<double>(), r["y"].as<double>(), r["z"].as<double>(), r["w"].as<double>());
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   std::string input, initial, output;
@@ -62,19 +47,10 @@ int main(int argc, char** argv) {
 
   std::vector<laam::SphereProfile> profiles;
   try {
-    p.initial_guess = readHandEyeYaml(initial);
-    std::ifstream f(input);
-    if (!f) throw std::runtime_error("cannot open " + input);
-    const nlohmann::json j = nlohmann::json::parse(f);
-    p.sphere_radius = radius > 0 ? radius : j.at("sphere_radius_m").get<double>();
-    for (const auto& e : j.at("profiles")) {
-      const auto& t = e.at("flange_pose").at("translation_m");
-      const auto& q = e.at("flange_pose").at("rotation_xyzw");
-      laam::SphereProfile sp;
-      sp.T_R_E = laam::makePose(Eigen::Vector3d(t.at(0), t.at(1), t.at(2)), q.at(0), q.at(1), q.at(2), q.at(3));
-      for (const auto& pt : e.at("points_xz_m")) sp.xz.emplace_back(pt.at(0).get<double>(), pt.at(1).get<double>());
-      profiles.push_back(std::move(sp));
-    }
+    p.initial_guess = laam::readHandEyeYaml(initial);
+    laam::SphereProfileSet set = laam::readSphereProfiles(input, radius);
+    p.sphere_radius = set.sphere_radius;
+    profiles = std::move(set.profiles);
   } catch (const std::exception& e) {
     std::cerr << "calibrate_hand_eye: bad input: " << e.what() << "\n";
     return 1;
@@ -89,27 +65,14 @@ int main(int argc, char** argv) {
   }
   for (const auto& why : r.rejected) std::cerr << "calibrate_hand_eye: rejected profile " << why << "\n";
 
-  const Eigen::Quaterniond q(r.T_E_S.linear());
-  const Eigen::Vector3d t = r.T_E_S.translation();
-  std::ofstream out(output);
-  out << std::setprecision(9) << std::fixed;
-  out << "# Hand-eye calibration (calibrate_hand_eye): pose of the scancontrol sensor frame in tool0.\n"
-      << "# p_tool0 = R * p_scancontrol + t.  From " << r.used.size() << " of " << profiles.size()
-      << " sphere profiles (radius " << p.sphere_radius << " m);\n"
-      << "# centre spread rms " << r.rms * 1e6 << " um, max " << r.max_residual * 1e6 << " um, condition "
-      << std::setprecision(1) << r.condition << std::setprecision(9) << ".\n"
-      << "# Sphere centre in the robot frame: " << r.sphere_centre_R.x() << " " << r.sphere_centre_R.y() << " "
-      << r.sphere_centre_R.z() << " m.\n"
-      << "hand_eye:\n  parent_frame: tool0          # frame id (flange)\n"
-      << "  child_frame: scancontrol     # frame id (sensor)\n  translation:\n"
-      << "    x: " << t.x() << "   # m\n    y: " << t.y() << "   # m\n    z: " << t.z() << "   # m\n"
-      << "  rotation:                    # unit quaternion (x, y, z, w)\n"
-      << "    x: " << q.x() << "   # dimensionless\n    y: " << q.y() << "   # dimensionless\n"
-      << "    z: " << q.z() << "   # dimensionless\n    w: " << q.w() << "   # dimensionless\n";
-  if (!out) {
-    std::cerr << "calibrate_hand_eye: cannot write " << output << "\n";
+  try {
+    laam::writeHandEyeYaml(output, r, profiles.size(), p.sphere_radius);
+  } catch (const laam::IoError& e) {
+    std::cerr << "calibrate_hand_eye: " << e.what() << "\n";
     return 1;
   }
+  const Eigen::Quaterniond q(r.T_E_S.linear());
+  const Eigen::Vector3d t = r.T_E_S.translation();
   std::cout << "T_E^S translation (m): " << t.transpose() << "\nrotation (x y z w): " << q.x() << " " << q.y()
             << " " << q.z() << " " << q.w() << "\nrms " << r.rms * 1e6 << " um over " << r.used.size()
             << " profiles; written to " << output << "\n";
