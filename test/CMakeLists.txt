@@ -57,6 +57,7 @@ laam_add_gtest(test_core LIBS laam_core SOURCES
   unit/cell/test_operation_gate.cpp
   unit/io/test_io.cpp
   unit/io/test_hand_eye_io.cpp
+  unit/io/test_atomic_write.cpp
   unit/abb/rapid/test_rapid_writer.cpp
   unit/abb/rapid/test_rapid_writer_rules.cpp
   unit/abb/rapid/rapid_writer_checks.cpp)

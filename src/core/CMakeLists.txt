@@ -63,7 +63,8 @@ set(LAAM_CORE_IO
   io/cloud_io.cpp
   io/polygon_io.cpp
   io/plan_json.cpp
-  io/hand_eye_io.cpp)
+  io/hand_eye_io.cpp
+  io/atomic_write.cpp)
 
 add_library(laam_core
   ${LAAM_CORE_GEOMETRY} ${LAAM_CORE_PLANNER} ${LAAM_CORE_CAD} ${LAAM_CORE_TWIN}

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "laam_correction/io/atomic_write.hpp"  // writeFileAtomically, declared here before
 #include "laam_correction/planner/correction_planner.hpp"
 
 namespace laam {
@@ -11,8 +12,5 @@ namespace laam {
 /// The plan as JSON (metres, seconds; docs/file_formats.md), with the parameters and section it was made with.
 nlohmann::json planToJson(const CorrectionPlan& plan, const PlannerParams& params,
                           const PolygonWithHoles& cross_section);
-
-/// Writes atomically (temporary file, then rename) so that a failure never leaves a partial file.
-void writeFileAtomically(const std::string& path, const std::string& contents);
 
 }  // namespace laam

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "laam_correction/io/atomic_write.hpp"  // writeFilesAtomically, declared here before
 #include "laam_correction/report/build_folder.hpp"
 
 namespace laam {
@@ -30,9 +31,5 @@ cv::Mat drawXzProfiles(const std::vector<BuildFolder>& builds, const FigureOptio
 
 /// PNG bytes of an image (throws BuildFolderError if OpenCV cannot encode it).
 std::string encodePng(const cv::Mat& image);
-
-/// Writes every (path, contents) to a temporary name first and renames them only when all were
-/// written, so an error leaves none of them (throws IoError with the path).
-void writeFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files);
 
 }  // namespace laam

@@ -1,11 +1,5 @@
 #include "laam_correction/io/plan_json.hpp"
 
-#include <cstdio>
-#include <fstream>
-#include <unistd.h>
-
-#include "laam_correction/io/cloud_io.hpp"
-
 namespace laam {
 namespace {
 
@@ -99,24 +93,6 @@ json planToJson(const CorrectionPlan& plan, const PlannerParams& params,
       {"warnings", plan.warnings},
       {"layers", layers},
   };
-}
-
-void writeFileAtomically(const std::string& path, const std::string& contents) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw IoError("cannot write " + path);
-    out << contents;
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw IoError("write failed for " + path);
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw IoError("cannot move the finished file to " + path);
-  }
 }
 
 }  // namespace laam

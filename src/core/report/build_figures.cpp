@@ -1,11 +1,7 @@
 #include "laam_correction/report/build_figures.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -298,29 +294,6 @@ std::string encodePng(const cv::Mat& image) {
   std::vector<uchar> png;
   if (image.empty() || !cv::imencode(".png", image, png)) throw BuildFolderError("cannot encode the figure as PNG");
   return std::string(png.begin(), png.end());
-}
-
-void writeFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files) {
-  std::vector<std::string> tmps;
-  auto cleanup = [&] {
-    for (const auto& t : tmps) std::remove(t.c_str());
-  };
-  for (const auto& [path, contents] : files) {
-    const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-    tmps.push_back(tmp);
-    std::ofstream out(tmp, std::ios::binary);
-    out << contents;
-    out.flush();
-    if (!out) {
-      cleanup();
-      throw IoError("cannot write " + path);
-    }
-  }
-  for (std::size_t i = 0; i < files.size(); ++i)
-    if (std::rename(tmps[i].c_str(), files[i].first.c_str()) != 0) {
-      cleanup();
-      throw IoError("cannot move the finished file to " + files[i].first);
-    }
 }
 
 }  // namespace laam

@@ -1,0 +1,62 @@
+// Atomic output files: complete or absent, never partial, and the error texts callers print.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <functional>
+#include <fstream>
+#include <string>
+
+#include "laam_correction/io/atomic_write.hpp"
+#include "laam_correction/io/cloud_io.hpp"
+
+using namespace laam;
+namespace fs = std::filesystem;
+
+namespace {
+std::string freshDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("laam_atomic_write_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const IoError& e) {
+    return e.what();
+  }
+  return "(no IoError)";
+}
+bool noTemporaries(const std::string& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().string().find(".tmp.") != std::string::npos) return false;
+  return true;
+}
+}  // namespace
+
+TEST(AtomicWrite, OneFileReplacesTheOldOne) {
+  const std::string d = freshDir("one");
+  writeFileAtomically(d + "/a.txt", "old");
+  writeFileAtomically(d + "/a.txt", std::string("new\0bytes", 9));
+  EXPECT_EQ(slurp(d + "/a.txt"), std::string("new\0bytes", 9));
+  EXPECT_TRUE(noTemporaries(d));
+}
+
+TEST(AtomicWrite, ErrorTextsNameThePath) {
+  const std::string d = freshDir("errors");
+  EXPECT_EQ(errorOf([&] { writeFileAtomically(d + "/missing/x.json", "{}"); }), "cannot write " + d + "/missing/x.json");
+  EXPECT_EQ(errorOf([&] { writeFilesAtomically({{d + "/a.txt", "1"}, {d + "/missing/b.txt", "2"}}); }),
+            "cannot write " + d + "/missing/b.txt");
+  // A directory in the way: written, but cannot be renamed into place.
+  fs::create_directories(d + "/dir");
+  EXPECT_EQ(errorOf([&] { writeFileAtomically(d + "/dir", "x"); }), "cannot move the finished file to " + d + "/dir");
+  EXPECT_EQ(errorOf([&] { writeFilesAtomically({{d + "/b.txt", "1"}, {d + "/dir", "2"}}); }),
+            "cannot move the finished file to " + d + "/dir");
+  EXPECT_FALSE(fs::exists(d + "/a.txt"));
+  EXPECT_TRUE(fs::is_directory(d + "/dir"));
+  EXPECT_TRUE(noTemporaries(d));
+}
