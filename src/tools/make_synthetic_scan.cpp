@@ -3,10 +3,8 @@
 #include <boost/program_options.hpp>
 #include <cstdio>
 #include <iostream>
-#include <sstream>
 
 #include "laam_correction/io/cloud_io.hpp"
-#include "laam_correction/io/plan_json.hpp"
 #include "laam_correction/twin/synthetic_surface.hpp"
 
 namespace po = boost::program_options;
@@ -36,11 +34,7 @@ int main(int argc, char** argv) {
     p.size_y = p.size_x;
     p.points_y = p.points_x;
     auto cloud = laam::syntheticSurface(p);
-    std::ostringstream s;
-    s << "# laam_correction synthetic scan: x y z in metres, workpiece frame\n";
-    s.precision(7);
-    for (const auto& q : cloud->points) s << q.x << ' ' << q.y << ' ' << q.z << '\n';
-    laam::writeFileAtomically(out, s.str());
+    laam::saveXyz(out, *cloud, "laam_correction synthetic scan: x y z in metres, workpiece frame");
     std::printf("wrote %zu points to %s\n", cloud->size(), out.c_str());
     return 0;
   } catch (const std::exception& e) {

@@ -1,4 +1,5 @@
-// Reading scanned surfaces: PCD and PLY (PCL) and XYZ text (one "x y z" per line; '#' comments).
+// Reading scanned surfaces: PCD and PLY (PCL) and XYZ text (one "x y z" per line; '#' comments);
+// writing XYZ text.
 #pragma once
 
 #include <string>
@@ -23,6 +24,10 @@ CloudFormat parseCloudFormat(const std::string& name);  // "auto", "pcd", "ply",
 /// Throws IoError with a one-line reason (missing file, unknown format, unparsable line).
 Cloud::Ptr loadCloud(const std::string& path, CloudFormat format = CloudFormat::Auto,
                      double unit_to_metre = 1.0);
+
+/// Writes the cloud as XYZ text (metres, 7 significant digits) after one "# <comment>" line,
+/// atomically (writeFileAtomically; throws IoError).
+void saveXyz(const std::string& path, const Cloud& cloud, const std::string& comment);
 
 /// What levelCloud did: the transform applied and the tilt and yaw it removed.
 struct LevelingResult {

@@ -15,6 +15,8 @@
 #include <sstream>
 #include <sys/stat.h>
 
+#include "laam_correction/io/atomic_write.hpp"
+
 namespace laam {
 namespace {
 
@@ -117,6 +119,14 @@ Cloud::Ptr loadCloud(const std::string& path, CloudFormat format, double unit_to
       p.z *= unit_to_metre;
     }
   return cloud;
+}
+
+void saveXyz(const std::string& path, const Cloud& cloud, const std::string& comment) {
+  std::ostringstream s;
+  s << "# " << comment << '\n';
+  s.precision(7);
+  for (const auto& q : cloud.points) s << q.x << ' ' << q.y << ' ' << q.z << '\n';
+  writeFileAtomically(path, s.str());
 }
 
 Cloud::Ptr levelCloud(const Cloud& input, LevelingResult* result) {

@@ -148,3 +148,18 @@ TEST(PlanOutput, JsonStatesUnitsAndImageIsAPng) {
   EXPECT_GT(red, 100);
   EXPECT_THROW(writeFileAtomically("/nonexistent-dir/x.json", "{}"), IoError);
 }
+
+TEST(CloudIo, XyzWrittenReadsBack) {
+  Cloud c;
+  c.push_back(pcl::PointXYZ(0.0125f, -0.5f, 1.25e-5f));
+  c.push_back(pcl::PointXYZ(1.0f, 2.0f, 3.0f));
+  const std::string p = tempPath("written.xyz");
+  saveXyz(p, c, "two points");
+  std::ifstream in(p);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "# two points\n0.0125 -0.5 1.25e-05\n1 2 3\n");
+  const Cloud::Ptr back = loadCloud(p);
+  ASSERT_EQ(back->size(), 2u);
+  EXPECT_FLOAT_EQ(back->points[0].z, 1.25e-5f);
+  EXPECT_THROW(saveXyz("/nonexistent-dir/x.xyz", c, "x"), IoError);
+}
