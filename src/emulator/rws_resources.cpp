@@ -8,6 +8,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "laam_correction/abb/rapid/rapid_lexicon.hpp"
 #include "laam_correction/emulator/digest_auth.hpp"
 #include "rws_reply.hpp"
 
@@ -215,9 +216,9 @@ void ControllerEmulator::handle(const httplib::Request& req, httplib::Response& 
       for (int k = 0; k < 6; ++k) {
         const bool used = unit == "ROB_1" || k < 2;
         const double v = unit == "ROB_1" ? q[k] * kRadToDeg : (k < 2 ? pos[k] * kRadToDeg : 0.0);
-        it.fields.push_back({"rax_" + std::to_string(k + 1), used ? fmt(v) : "9E+09"});
+        it.fields.push_back({"rax_" + std::to_string(k + 1), used ? fmt(v) : rapid::kUnusedAxisText});
       }
-      for (const char* e : {"eax_a", "eax_b", "eax_c", "eax_d", "eax_e", "eax_f"}) it.fields.push_back({e, "9E+09"});
+      for (const char* e : {"eax_a", "eax_b", "eax_c", "eax_d", "eax_e", "eax_f"}) it.fields.push_back({e, rapid::kUnusedAxisText});
       return reply(res, json, host + "/rw/motionsystem/", {it});
     }
     if (what == "robtarget" && unit == "ROB_1") {
@@ -232,7 +233,7 @@ void ControllerEmulator::handle(const httplib::Request& req, httplib::Response& 
                {"q1", fmt(o.w(), 6)}, {"q2", fmt(o.x(), 6)}, {"q3", fmt(o.y(), 6)}, {"q4", fmt(o.z(), 6)},
                {"cf1", cf(q[0])}, {"cf4", cf(q[3])}, {"cf6", cf(q[5])}, {"cfx", std::to_string(q[4] < 0 ? 1 : 0)},
                {"eax_a", fmt(pos[0] * kRadToDeg)}, {"eax_b", fmt(pos[1] * kRadToDeg)},
-               {"eax_c", "9E+09"}, {"eax_d", "9E+09"}, {"eax_e", "9E+09"}, {"eax_f", "9E+09"}}};
+               {"eax_c", rapid::kUnusedAxisText}, {"eax_d", rapid::kUnusedAxisText}, {"eax_e", rapid::kUnusedAxisText}, {"eax_f", rapid::kUnusedAxisText}}};
       return reply(res, json, host + "/rw/motionsystem/", {it});
     }
     return notFound();
