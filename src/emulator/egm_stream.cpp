@@ -11,14 +11,10 @@
 #include <egm.pb.h>
 
 #include "laam_correction/abb/irb4400_kinematics.hpp"
+#include "laam_correction/geometry/geometry_types.hpp"  // kRadToDeg
 
 namespace laam {
 namespace emu {
-namespace {
-
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-
-}  // namespace
 
 void ControllerEmulator::sendEgm() {
   abb::egm::EgmRobot msg;

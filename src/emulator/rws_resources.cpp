@@ -10,15 +10,11 @@
 
 #include "laam_correction/abb/rapid/rapid_lexicon.hpp"
 #include "laam_correction/emulator/digest_auth.hpp"
+#include "laam_correction/geometry/geometry_types.hpp"  // kPi, kRadToDeg
 #include "rws_reply.hpp"
 
 namespace laam {
 namespace emu {
-namespace {
-
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-
-}  // namespace
 
 const ControllerEmulator::Session* ControllerEmulator::authenticate(const httplib::Request& req, httplib::Response& res) {
   const std::string sid = cookieValue(req.get_header_value("Cookie"), "-http-session-");
@@ -227,7 +223,7 @@ void ControllerEmulator::handle(const httplib::Request& req, httplib::Response& 
         return bad("coordinate must be Base, World or Wobj");
       const Eigen::Isometry3d t = (coord == "Base" || coord == "World") ? task_.tcpInWorld() : task_.tcpInWobj();
       const Eigen::Quaterniond o(t.linear());
-      auto cf = [](double a) { return std::to_string(static_cast<int>(std::floor(a / (3.14159265358979323846 / 2.0)))); };
+      auto cf = [](double a) { return std::to_string(static_cast<int>(std::floor(a / (kPi / 2.0)))); };
       Item it{"ms-robtargets", "robtarget",
               {{"x", fmt(t.translation().x() * 1000)}, {"y", fmt(t.translation().y() * 1000)}, {"z", fmt(t.translation().z() * 1000)},
                {"q1", fmt(o.w(), 6)}, {"q2", fmt(o.x(), 6)}, {"q3", fmt(o.y(), 6)}, {"q4", fmt(o.z(), 6)},

@@ -12,6 +12,13 @@ using Point2 = Eigen::Vector2d;
 /// A point in space (x, y, z), m.
 using Point3 = Eigen::Vector3d;
 
+/// pi. Angles are radians everywhere except in RAPID and on the EGM wire (degrees).
+constexpr double kPi = 3.14159265358979323846;
+/// One degree in radians.
+constexpr double kDeg = kPi / 180.0;
+/// One radian in degrees (180 / pi, not 1 / kDeg: the same double as the old copies).
+constexpr double kRadToDeg = 180.0 / kPi;
+
 /// A closed ring of vertices; the closing vertex is NOT repeated.
 /// Outer boundaries are counter-clockwise, holes clockwise (CGAL's convention).
 struct Ring {

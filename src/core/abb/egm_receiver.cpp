@@ -13,10 +13,10 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "laam_correction/geometry/geometry_types.hpp"  // kDeg
+
 namespace laam {
 namespace {
-
-constexpr double kDegToRad = M_PI / 180.0;
 
 std::vector<double> degreesToRadians(const google::protobuf::RepeatedField<double>& degrees,
                                      const char* what) {
@@ -24,7 +24,7 @@ std::vector<double> degreesToRadians(const google::protobuf::RepeatedField<doubl
   out.reserve(degrees.size());
   for (double d : degrees) {
     if (!std::isfinite(d)) throw std::invalid_argument(std::string("EGM: non-finite ") + what);
-    out.push_back(d * kDegToRad);
+    out.push_back(d * kDeg);
   }
   return out;
 }

@@ -5,11 +5,10 @@
 #include <limits>
 #include <sstream>
 
+#include "laam_correction/geometry/geometry_types.hpp"  // kPi, kDeg
+
 namespace laam {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 // URDF joint origins (m).
 constexpr double kShoulderX = 0.200;  // joint_2 origin x

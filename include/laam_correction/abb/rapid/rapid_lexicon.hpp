@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <string>
 
+#include "laam_correction/geometry/geometry_types.hpp"  // kPi, kDeg
+
 namespace laam {
 namespace rapid {
 
@@ -15,10 +17,9 @@ constexpr std::size_t kMaxIdentifierLength = 32;
 /// Longest RAPID string value, characters.
 constexpr std::size_t kMaxStringLength = 80;
 
-/// pi (RAPID angles are in degrees; the API is in radians).
-constexpr double kPi = 3.14159265358979323846;
-/// One degree in radians.
-constexpr double kDeg = kPi / 180.0;
+/// pi and one degree in radians (RAPID angles are in degrees; the API is in radians).
+using laam::kDeg;
+using laam::kPi;
 
 /// How the writer marks an unused external axis in extjoint.
 constexpr const char* kUnusedAxisText = "9E+09";

@@ -214,7 +214,7 @@ std::string speedNameFor(std::vector<std::pair<std::string, double>>& speeds,
 namespace {
 std::string eaxText(const std::optional<double>& rad) {
   if (!rad) return kUnusedAxisText;
-  return formatRapidFixed(*rad * (180.0 / kPi), 3);
+  return formatRapidFixed(*rad * kRadToDeg, 3);
 }
 }  // namespace
 
