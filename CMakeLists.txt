@@ -2,10 +2,12 @@
 # before catkin_package(), then every folder adds its own targets with explicit source lists:
 #   proto/          laam_egm_proto   ABB's EGM messages (protoc)
 #   src/core/       laam_core        the ROS-free algorithms, one folder per domain
-#                   laam_abb         the ROS-free RWS 1.0 / EGM client (libcurl, protobuf)
+#                   laam_abb         the ROS-free controller link: RWS 1.0 client, EGM, ProgramRunner
 #   src/emulator/   laam_abb_emulator  the ROS-free IRC5 stand-in (RWS 1.0 server + EGM)
-#   src/nodelets/   laam_nodelets    one thin nodelet per file (plus src/ros_support/ helpers)
-#   src/rviz/       laam_rviz        the operator panel
+#                   laam_digest_auth   the HTTP digest check (emulator and test fakes)
+#   src/ros_support/ laam_ros_support  ROS-side helpers: message conversions, markers, ROS clients
+#   src/nodelets/   laam_nodelets    one thin nodelet per file
+#   src/rviz/       laam_rviz        the operator panel (plain widgets: laam_rviz_widgets)
 #   src/tools/      executables      one main() per file
 #   bench/          benchmarks       Google Benchmark, docs/benchmarks.md
 #   test/           tests            unit/<domain>/ gtests, integration/ rostests, support/
@@ -83,6 +85,7 @@ set(LAAM_WARNINGS -Wall -Wextra)
 add_subdirectory(proto)
 add_subdirectory(src/core)
 add_subdirectory(src/emulator)
+add_subdirectory(src/ros_support)
 add_subdirectory(src/nodelets)
 add_subdirectory(src/rviz)
 add_subdirectory(src/tools)

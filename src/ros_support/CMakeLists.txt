@@ -1,0 +1,15 @@
+# laam_ros_support: ROS-side helpers shared by the nodelets (src/ros_support/: message
+# conversions, plan markers, the supervisor's ROS clients). Static + PIC, linked into the
+# nodelets and into the gtests that round-trip the conversions without a master.
+add_library(laam_ros_support STATIC
+  msg_conversions.cpp
+  plan_markers.cpp
+  cell_clients.cpp)
+set_target_properties(laam_ros_support PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# ${CATKIN_DEVEL_PREFIX}/include: generated message and dynamic_reconfigure headers.
+target_include_directories(laam_ros_support PUBLIC
+  ${PROJECT_SOURCE_DIR}/src ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+target_compile_options(laam_ros_support PRIVATE ${LAAM_WARNINGS})
+target_link_libraries(laam_ros_support PUBLIC laam_core ${catkin_LIBRARIES})
+add_dependencies(laam_ros_support ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg
+  ${catkin_EXPORTED_TARGETS})
