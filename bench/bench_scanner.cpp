@@ -3,8 +3,8 @@
 //   devel/lib/laam_correction/bench_scanner --benchmark_min_time=0.5
 #include <benchmark/benchmark.h>
 
-#include "laam_correction/twin/deposition_twin.hpp"
 #include "laam_correction/sensing/scanner_model.hpp"
+#include "laam_correction/twin/deposition_twin.hpp"
 
 using namespace laam;
 

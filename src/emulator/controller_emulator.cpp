@@ -21,8 +21,10 @@ ControllerEmulator::ControllerEmulator(EmulatorOptions options)
   task_.on_error = [this](int line, const std::string& module, const std::string& reason) {
     // Motion errors carry ABB's number ("50050 Position outside reach ..."); others are RAPID 40xxx.
     int code = 40020;
-    if (reason.size() > 6 && std::isdigit(static_cast<unsigned char>(reason[0])) && reason[5] == ' ') code = std::stoi(reason.substr(0, 5));
-    log(3, code, code / 10000 == 5 ? "Motion error" : "Execution error", module + " line " + std::to_string(line) + ": " + reason);
+    if (reason.size() > 6 && std::isdigit(static_cast<unsigned char>(reason[0])) && reason[5] == ' ')
+      code = std::stoi(reason.substr(0, 5));
+    log(3, code, code / 10000 == 5 ? "Motion error" : "Execution error",
+        module + " line " + std::to_string(line) + ": " + reason);
   };
   task_.on_io = [this](const rapid::IoEvent& e) {
     io_events_.push_back(e);
@@ -30,7 +32,8 @@ ControllerEmulator::ControllerEmulator(EmulatorOptions options)
   };
   task_.on_program_end = [this] {
     program_ended_ = true;
-    log(1, 10125, "Program stopped", "Task " + options_.task + ": the program has reached the end of main (cycle once).");
+    log(1, 10125, "Program stopped",
+        "Task " + options_.task + ": the program has reached the end of main (cycle once).");
   };
 }
 
@@ -98,14 +101,16 @@ int ControllerEmulator::start() {
   } else {
     port_ = server_->bind_to_port(options_.bind_address, options_.port) ? options_.port : -1;
   }
-  if (port_ <= 0) throw std::runtime_error("cannot bind " + options_.bind_address + ":" + std::to_string(options_.port));
+  if (port_ <= 0)
+    throw std::runtime_error("cannot bind " + options_.bind_address + ":" + std::to_string(options_.port));
   if (options_.egm_port > 0) {
     egm_socket_ = ::socket(AF_INET, SOCK_DGRAM, 0);
     if (egm_socket_ < 0) throw std::runtime_error("cannot open the EGM UDP socket");
   }
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    log(1, 10010, ctrlstate_ == "motoron" ? "Motors ON state" : "Motors OFF state", "Controller emulator started (RWS 1.0, EGM).");
+    log(1, 10010, ctrlstate_ == "motoron" ? "Motors ON state" : "Motors OFF state",
+        "Controller emulator started (RWS 1.0, EGM).");
   }
   running_ = true;
   server_thread_ = std::thread([this] { server_->listen_after_bind(); });
@@ -127,7 +132,8 @@ void ControllerEmulator::stop() {
 void ControllerEmulator::clockLoop() {
   using clock = std::chrono::steady_clock;
   const double step = 0.004;  // s controller time, the IRC5's motion cycle
-  const auto period = std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(step / options_.time_scale));
+  const auto period =
+      std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(step / options_.time_scale));
   auto next = clock::now();
   while (running_) {
     next += period;
@@ -153,7 +159,8 @@ void ControllerEmulator::tick() {
     if (options_.estop_at >= 0 && time_ >= options_.estop_at && ctrlstate_ != "emergencystop") {
       task_.emergencyStop();
       ctrlstate_ = "emergencystop";
-      log(3, 10013, "Emergency stop state", "The emergency stop circuit has been opened (emulator fault option --estop-at).");
+      log(3, 10013, "Emergency stop state",
+          "The emergency stop circuit has been opened (emulator fault option --estop-at).");
     }
     if (options_.drop_connection_after >= 0 && time_ >= options_.drop_connection_after && !dropped_) {
       dropped_ = true;

@@ -45,12 +45,12 @@ std::string cookieValue(const std::string& cookies, const std::string& name) {
 }
 
 std::string digestChallenge(const std::string& nonce, const std::string& opaque) {
-  return std::string("Digest realm=\"") + kRwsRealm + "\", qop=\"auth\", nonce=\"" + nonce +
-         "\", opaque=\"" + opaque + "\", algorithm=\"MD5\", stale=\"FALSE\"";
+  return std::string("Digest realm=\"") + kRwsRealm + "\", qop=\"auth\", nonce=\"" + nonce + "\", opaque=\"" + opaque +
+         "\", algorithm=\"MD5\", stale=\"FALSE\"";
 }
 
-DigestCheck checkDigest(const std::string& authorization, const std::string& method,
-                        const std::string& user, const std::string& password) {
+DigestCheck checkDigest(const std::string& authorization, const std::string& method, const std::string& user,
+                        const std::string& password) {
   DigestCheck check;
   if (authorization.rfind("Digest ", 0) != 0) return check;
   auto f = parseDigestFields(authorization.substr(7));
@@ -60,8 +60,9 @@ DigestCheck checkDigest(const std::string& authorization, const std::string& met
   const std::string ha1 = md5Hex(user + ":" + kRwsRealm + ":" + password);
   const std::string ha2 = md5Hex(method + ":" + f["uri"]);
   const std::string expect =
-      f["qop"].empty() ? md5Hex(ha1 + ":" + f["nonce"] + ":" + ha2)
-                       : md5Hex(ha1 + ":" + f["nonce"] + ":" + f["nc"] + ":" + f["cnonce"] + ":" + f["qop"] + ":" + ha2);
+      f["qop"].empty()
+          ? md5Hex(ha1 + ":" + f["nonce"] + ":" + ha2)
+          : md5Hex(ha1 + ":" + f["nonce"] + ":" + f["nc"] + ":" + f["cnonce"] + ":" + f["qop"] + ":" + ha2);
   check.valid = expect == f["response"];
   return check;
 }

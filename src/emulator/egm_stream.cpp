@@ -51,7 +51,8 @@ void ControllerEmulator::sendEgm() {
   };
   fill(msg.mutable_feedback());
   fill(msg.mutable_planned());
-  msg.mutable_motorstate()->set_state(ctrlstate_ == "motoron" ? abb::egm::EgmMotorState::MOTORS_ON : abb::egm::EgmMotorState::MOTORS_OFF);
+  msg.mutable_motorstate()->set_state(ctrlstate_ == "motoron" ? abb::egm::EgmMotorState::MOTORS_ON
+                                                              : abb::egm::EgmMotorState::MOTORS_OFF);
   msg.mutable_mcistate()->set_state(abb::egm::EgmMCIState::MCI_STOPPED);
   msg.set_mciconvergencemet(false);
   msg.mutable_rapidexecstate()->set_state(task_.state() == rapid::RapidTask::State::Running

@@ -14,11 +14,20 @@ std::string xmlEscape(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '&':
+        o += "&amp;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -45,7 +54,8 @@ void reply(httplib::Response& res, bool json, const std::string& base, const std
     return;
   }
   std::ostringstream x;
-  x << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n<html xmlns=\"http://www.w3.org/1999/xhtml\">\n<head><title>Robot Web Services</title><base href=\""
+  x << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n<html xmlns=\"http://www.w3.org/1999/xhtml\">\n<head><title>Robot "
+       "Web Services</title><base href=\""
     << xmlEscape(base) << "\"/></head>\n<body>\n<div class=\"state\">\n<ul>\n";
   for (const auto& it : items) {
     x << "<li class=\"" << xmlEscape(it.type) << "\" title=\"" << xmlEscape(it.title) << "\">";
@@ -67,7 +77,8 @@ void replyError(httplib::Response& res, bool json, int status, long code, const 
     return;
   }
   std::ostringstream x;
-  x << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n<html xmlns=\"http://www.w3.org/1999/xhtml\">\n<head><title>Robot Web Services</title></head>\n<body>\n"
+  x << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n<html xmlns=\"http://www.w3.org/1999/xhtml\">\n<head><title>Robot "
+       "Web Services</title></head>\n<body>\n"
     << "<div class=\"status\"><span class=\"code\">" << code << "</span><span class=\"msg\">" << xmlEscape(msg)
     << "</span></div>\n</body>\n</html>\n";
   res.set_content(x.str(), "application/xhtml+xml");

@@ -19,11 +19,13 @@ constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 }  // namespace
 
-const ControllerEmulator::Session* ControllerEmulator::authenticate(const httplib::Request& req, httplib::Response& res) {
+const ControllerEmulator::Session* ControllerEmulator::authenticate(const httplib::Request& req,
+                                                                    httplib::Response& res) {
   const std::string sid = cookieValue(req.get_header_value("Cookie"), "-http-session-");
   if (!sid.empty()) {
     auto it = sessions_.find(sid);
-    if (it != sessions_.end() && cookieValue(req.get_header_value("Cookie"), "ABBCX") == it->second.abbcx) return &it->second;
+    if (it != sessions_.end() && cookieValue(req.get_header_value("Cookie"), "ABBCX") == it->second.abbcx)
+      return &it->second;
   }
   auto nextRandom = [this] {
     rng_state_ ^= rng_state_ << 13;
@@ -40,7 +42,8 @@ const ControllerEmulator::Session* ControllerEmulator::authenticate(const httpli
     replyError(res, false, 401, kErrGeneric, "Unauthorized");
     return nullptr;
   };
-  const DigestCheck digest = checkDigest(req.get_header_value("Authorization"), req.method, options_.user, options_.password);
+  const DigestCheck digest =
+      checkDigest(req.get_header_value("Authorization"), req.method, options_.user, options_.password);
   if (!digest.valid || std::find(nonces_.begin(), nonces_.end(), digest.nonce) == nonces_.end()) return challenge();
   Session s;
   std::ostringstream id, cx;
@@ -96,7 +99,8 @@ void ControllerEmulator::handle(const httplib::Request& req, httplib::Response& 
     if (parts.size() < 2 || (parts[1] != "$HOME" && parts[1] != "%24HOME")) return notFound();
     if (parts.size() == 2 && method == "GET") {
       std::vector<Item> items;
-      for (const auto& [name, content] : files_) items.push_back({"fs-file", name, {{"fs-size", std::to_string(content.size())}, {"fs-readonly", "false"}}});
+      for (const auto& [name, content] : files_)
+        items.push_back({"fs-file", name, {{"fs-size", std::to_string(content.size())}, {"fs-readonly", "false"}}});
       return reply(res, json, host + "/fileservice/$HOME/", items);
     }
     if (parts.size() != 3) return notFound();
@@ -113,8 +117,15 @@ void ControllerEmulator::handle(const httplib::Request& req, httplib::Response& 
     }
     auto it = files_.find(name);
     if (it == files_.end()) return notFound();
-    if (method == "GET") { res.status = 200; res.set_content(it->second, "application/octet-stream"); return; }
-    if (method == "DELETE") { files_.erase(it); return noContent(); }
+    if (method == "GET") {
+      res.status = 200;
+      res.set_content(it->second, "application/octet-stream");
+      return;
+    }
+    if (method == "DELETE") {
+      files_.erase(it);
+      return noContent();
+    }
     return bad("method not allowed on a file");
   }
 
@@ -123,15 +134,19 @@ void ControllerEmulator::handle(const httplib::Request& req, httplib::Response& 
 
   // ---- /rw/mastership[/rapid|cfg|motion] ----------------------------------------------
   if (area == "mastership") {
-    if (parts.size() > 3 || (parts.size() == 3 && parts[2] != "rapid" && parts[2] != "cfg" && parts[2] != "motion")) return notFound();
+    if (parts.size() > 3 || (parts.size() == 3 && parts[2] != "rapid" && parts[2] != "cfg" && parts[2] != "motion"))
+      return notFound();
     if (method == "GET") {
-      return reply(res, json, host + "/rw/", {{"msh-resource", parts.size() == 3 ? parts[2] : "mastership",
-                                               {{"mastership", mastership_owner_.empty() ? "nomaster" : "remote"},
-                                                {"holder", mastership_owner_.empty() ? "" : (mastership_owner_ == sid ? "you" : "other")}}}});
+      return reply(res, json, host + "/rw/",
+                   {{"msh-resource",
+                     parts.size() == 3 ? parts[2] : "mastership",
+                     {{"mastership", mastership_owner_.empty() ? "nomaster" : "remote"},
+                      {"holder", mastership_owner_.empty() ? "" : (mastership_owner_ == sid ? "you" : "other")}}}});
     }
     if (method != "POST") return bad("method not allowed");
     if (action == "request") {
-      if (!mastership_owner_.empty() && mastership_owner_ != sid) return replyError(res, json, 403, kErrMastership, "Mastership is held by another client");
+      if (!mastership_owner_.empty() && mastership_owner_ != sid)
+        return replyError(res, json, 403, kErrMastership, "Mastership is held by another client");
       mastership_owner_ = sid;
       return noContent();
     }
@@ -145,34 +160,48 @@ void ControllerEmulator::handle(const httplib::Request& req, httplib::Response& 
   // ---- /rw/panel/ctrlstate, /rw/panel/opmode --------------------------------------------
   if (area == "panel" && parts.size() == 3) {
     if (parts[2] == "ctrlstate") {
-      if (method == "GET") return reply(res, json, host + "/rw/panel/", {{"pnl-ctrlstate", "ctrlstate", {{"ctrlstate", ctrlstate_}}}});
+      if (method == "GET")
+        return reply(res, json, host + "/rw/panel/", {{"pnl-ctrlstate", "ctrlstate", {{"ctrlstate", ctrlstate_}}}});
       if (method == "POST" && action == "setctrlstate") {
         const std::string want = param("ctrl-state");
         if (ctrlstate_ == "emergencystop") return bad("Emergency stop active: reset the emergency stop circuit first");
         if (want != "motoron" && want != "motoroff") return bad("ctrl-state must be motoron or motoroff");
         if (want == "motoroff" && task_.state() == rapid::RapidTask::State::Running) task_.emergencyStop();
         ctrlstate_ = want;
-        log(1, want == "motoron" ? 10011 : 10012, want == "motoron" ? "Motors ON state" : "Motors OFF state", "Requested over RWS.");
+        log(1, want == "motoron" ? 10011 : 10012, want == "motoron" ? "Motors ON state" : "Motors OFF state",
+            "Requested over RWS.");
         return noContent();
       }
       return bad("unsupported request on ctrlstate");
     }
-    if (parts[2] == "opmode" && method == "GET") return reply(res, json, host + "/rw/panel/", {{"pnl-opmode", "opmode", {{"opmode", "AUTO"}}}});
+    if (parts[2] == "opmode" && method == "GET")
+      return reply(res, json, host + "/rw/panel/", {{"pnl-opmode", "opmode", {{"opmode", "AUTO"}}}});
     return notFound();
   }
 
   // ---- /rw/elog/<domain> -------------------------------------------------------------
   if (area == "elog" && parts.size() == 3) {
     int domain = -1;
-    try { domain = std::stoi(parts[2]); } catch (...) { return notFound(); }
+    try {
+      domain = std::stoi(parts[2]);
+    } catch (...) {
+      return notFound();
+    }
     if (domain != 0) return notFound();  // the emulator keeps one log: the common domain 0
-    if (method == "POST" && action == "clear") { elog_.clear(); return noContent(); }
+    if (method == "POST" && action == "clear") {
+      elog_.clear();
+      return noContent();
+    }
     if (method != "GET") return bad("method not allowed");
     std::vector<Item> items;
     for (auto it = elog_.rbegin(); it != elog_.rend(); ++it) {
-      items.push_back({"elog-message-li", "/rw/elog/0/" + std::to_string(it->sequence),
-                       {{"msgtype", std::to_string(it->msgtype)}, {"code", std::to_string(it->code)}, {"tstamp", it->timestamp},
-                        {"title", it->title}, {"desc", it->description}}});
+      items.push_back({"elog-message-li",
+                       "/rw/elog/0/" + std::to_string(it->sequence),
+                       {{"msgtype", std::to_string(it->msgtype)},
+                        {"code", std::to_string(it->code)},
+                        {"tstamp", it->timestamp},
+                        {"title", it->title},
+                        {"desc", it->description}}});
     }
     return reply(res, json, host + "/rw/elog/0/", items);
   }
@@ -181,8 +210,14 @@ void ControllerEmulator::handle(const httplib::Request& req, httplib::Response& 
   if (area == "iosystem" && parts.size() >= 3 && parts[2] == "signals") {
     auto signalItem = [&](const std::string& name) {
       const int v = task_.output(name);
-      return Item{"ios-signal-li", options_.signal_device + "/" + name,
-                  {{"name", name}, {"type", "DO"}, {"category", ""}, {"lvalue", std::to_string(v)}, {"lstate", "not simulated"}, {"unitnm", options_.signal_device}}};
+      return Item{"ios-signal-li",
+                  options_.signal_device + "/" + name,
+                  {{"name", name},
+                   {"type", "DO"},
+                   {"category", ""},
+                   {"lvalue", std::to_string(v)},
+                   {"lstate", "not simulated"},
+                   {"unitnm", options_.signal_device}}};
     };
     if (parts.size() == 3 && method == "GET") {
       std::vector<Item> items;
@@ -192,7 +227,11 @@ void ControllerEmulator::handle(const httplib::Request& req, httplib::Response& 
     const std::string name = parts.back();
     bool known = false;
     std::string canonical;
-    for (const auto& s : options_.signals) if (s == name) { known = true; canonical = s; }
+    for (const auto& s : options_.signals)
+      if (s == name) {
+        known = true;
+        canonical = s;
+      }
     if (!known) return notFound();
     if (method == "GET") return reply(res, json, host + "/rw/iosystem/", {signalItem(canonical)});
     if (method == "POST" && action == "set") {
@@ -226,13 +265,28 @@ void ControllerEmulator::handle(const httplib::Request& req, httplib::Response& 
         return bad("coordinate must be Base, World or Wobj");
       const Eigen::Isometry3d t = (coord == "Base" || coord == "World") ? task_.tcpInWorld() : task_.tcpInWobj();
       const Eigen::Quaterniond o(t.linear());
-      auto cf = [](double a) { return std::to_string(static_cast<int>(std::floor(a / (3.14159265358979323846 / 2.0)))); };
-      Item it{"ms-robtargets", "robtarget",
-              {{"x", fmt(t.translation().x() * 1000)}, {"y", fmt(t.translation().y() * 1000)}, {"z", fmt(t.translation().z() * 1000)},
-               {"q1", fmt(o.w(), 6)}, {"q2", fmt(o.x(), 6)}, {"q3", fmt(o.y(), 6)}, {"q4", fmt(o.z(), 6)},
-               {"cf1", cf(q[0])}, {"cf4", cf(q[3])}, {"cf6", cf(q[5])}, {"cfx", std::to_string(q[4] < 0 ? 1 : 0)},
-               {"eax_a", fmt(pos[0] * kRadToDeg)}, {"eax_b", fmt(pos[1] * kRadToDeg)},
-               {"eax_c", "9E+09"}, {"eax_d", "9E+09"}, {"eax_e", "9E+09"}, {"eax_f", "9E+09"}}};
+      auto cf = [](double a) {
+        return std::to_string(static_cast<int>(std::floor(a / (3.14159265358979323846 / 2.0))));
+      };
+      Item it{"ms-robtargets",
+              "robtarget",
+              {{"x", fmt(t.translation().x() * 1000)},
+               {"y", fmt(t.translation().y() * 1000)},
+               {"z", fmt(t.translation().z() * 1000)},
+               {"q1", fmt(o.w(), 6)},
+               {"q2", fmt(o.x(), 6)},
+               {"q3", fmt(o.y(), 6)},
+               {"q4", fmt(o.z(), 6)},
+               {"cf1", cf(q[0])},
+               {"cf4", cf(q[3])},
+               {"cf6", cf(q[5])},
+               {"cfx", std::to_string(q[4] < 0 ? 1 : 0)},
+               {"eax_a", fmt(pos[0] * kRadToDeg)},
+               {"eax_b", fmt(pos[1] * kRadToDeg)},
+               {"eax_c", "9E+09"},
+               {"eax_d", "9E+09"},
+               {"eax_e", "9E+09"},
+               {"eax_f", "9E+09"}}};
       return reply(res, json, host + "/rw/motionsystem/", {it});
     }
     return notFound();
@@ -244,11 +298,14 @@ void ControllerEmulator::handle(const httplib::Request& req, httplib::Response& 
   const bool running = task_.state() == rapid::RapidTask::State::Running;
   if (parts.size() == 3 && parts[2] == "execution") {
     if (method == "GET") {
-      return reply(res, json, host + "/rw/rapid/", {{"rap-execution", "execution", {{"ctrlexecstate", running ? "running" : "stopped"}, {"cycle", "once"}}}});
+      return reply(
+          res, json, host + "/rw/rapid/",
+          {{"rap-execution", "execution", {{"ctrlexecstate", running ? "running" : "stopped"}, {"cycle", "once"}}}});
     }
     if (method != "POST") return bad("method not allowed");
     if (action == "resetpp") {
-      if (!holdsMastership()) return replyError(res, json, 403, kErrMastership, "Mastership is required to reset the program pointer");
+      if (!holdsMastership())
+        return replyError(res, json, 403, kErrMastership, "Mastership is required to reset the program pointer");
       if (running) return bad("The program is running: stop it before moving the program pointer");
       try {
         task_.resetProgramPointer(program_);
@@ -262,7 +319,8 @@ void ControllerEmulator::handle(const httplib::Request& req, httplib::Response& 
     }
     if (action == "start") {
       const std::string execmode = param("execmode");
-      if (!execmode.empty() && execmode != "continue") return bad("execmode '" + execmode + "' is not supported by the emulator (use continue)");
+      if (!execmode.empty() && execmode != "continue")
+        return bad("execmode '" + execmode + "' is not supported by the emulator (use continue)");
       if (ctrlstate_ != "motoron") return bad("Cannot start: controller is in state " + ctrlstate_);
       if (running) return noContent();
       if (!task_.hasProgramPointer()) {
@@ -290,23 +348,32 @@ void ControllerEmulator::handle(const httplib::Request& req, httplib::Response& 
   // ---- /rw/rapid/tasks[/<task>[/modules|/pcp]] --------------------------------------
   if (parts.size() >= 3 && parts[2] == "tasks") {
     auto taskItem = [&](const char* type) {
-      return Item{type, options_.task,
-                  {{"name", options_.task}, {"type", "norm"}, {"taskstate", program_.modules().empty() ? "initiated" : "linked"},
-                   {"excstate", running ? "started" : (task_.hasProgramPointer() ? "ready" : "stopped")}, {"active", "On"}, {"motiontask", "TRUE"}}};
+      return Item{type,
+                  options_.task,
+                  {{"name", options_.task},
+                   {"type", "norm"},
+                   {"taskstate", program_.modules().empty() ? "initiated" : "linked"},
+                   {"excstate", running ? "started" : (task_.hasProgramPointer() ? "ready" : "stopped")},
+                   {"active", "On"},
+                   {"motiontask", "TRUE"}}};
     };
     if (parts.size() == 3 && method == "GET") return reply(res, json, host + "/rw/rapid/", {taskItem("rap-task-li")});
     if (parts[3] != options_.task) return notFound();
-    if (parts.size() == 4 && method == "GET" && action.empty()) return reply(res, json, host + "/rw/rapid/", {taskItem("rap-task")});
+    if (parts.size() == 4 && method == "GET" && action.empty())
+      return reply(res, json, host + "/rw/rapid/", {taskItem("rap-task")});
     if (parts.size() == 5 && parts[4] == "modules" && method == "GET") {
       std::vector<Item> items;
-      for (const auto& m : program_.moduleNames()) items.push_back({"rap-module-info-li", m, {{"name", m}, {"type", "ProgMod"}}});
+      for (const auto& m : program_.moduleNames())
+        items.push_back({"rap-module-info-li", m, {{"name", m}, {"type", "ProgMod"}}});
       return reply(res, json, host + "/rw/rapid/", items);
     }
     if (parts.size() == 5 && parts[4] == "pcp" && method == "GET") {
-      return reply(res, json, host + "/rw/rapid/", {{"pcp-info", "ProgramPointer",
-                                                     {{"beginposition", std::to_string(task_.pointerLine()) + ",1"},
-                                                      {"modulemame", task_.pointerModule()},
-                                                      {"routinename", task_.pointerRoutine()}}}});
+      return reply(res, json, host + "/rw/rapid/",
+                   {{"pcp-info",
+                     "ProgramPointer",
+                     {{"beginposition", std::to_string(task_.pointerLine()) + ",1"},
+                      {"modulemame", task_.pointerModule()},
+                      {"routinename", task_.pointerRoutine()}}}});
     }
     if (parts.size() == 4 && method == "POST" && (action == "loadmod" || action == "unloadmod")) {
       if (!holdsMastership()) return replyError(res, json, 403, kErrMastership, "Mastership is required to " + action);
@@ -330,7 +397,8 @@ void ControllerEmulator::handle(const httplib::Request& req, httplib::Response& 
         const std::string name = program_.loadModule(it->second, path, replace == "true");
         log(1, 10165, "Module loaded", "Module " + name + " loaded from " + path + ".");
       } catch (const rapid::RapidError& e) {
-        log(3, 40001, "Module load failed", path + ": " + (e.line() > 0 ? "line " + std::to_string(e.line()) + ": " : std::string()) + e.reason());
+        log(3, 40001, "Module load failed",
+            path + ": " + (e.line() > 0 ? "line " + std::to_string(e.line()) + ": " : std::string()) + e.reason());
         return bad("Module not loaded: " + std::string(e.what()));
       }
       return noContent();
@@ -339,7 +407,6 @@ void ControllerEmulator::handle(const httplib::Request& req, httplib::Response& 
   }
   return notFound();
 }
-
 
 }  // namespace emu
 }  // namespace laam

@@ -57,8 +57,9 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    std::string home = std::getenv("ROS_HOME") ? std::getenv("ROS_HOME")
-                                               : std::string(std::getenv("HOME") ? std::getenv("HOME") : "/tmp") + "/.ros";
+    std::string home = std::getenv("ROS_HOME")
+                           ? std::getenv("ROS_HOME")
+                           : std::string(std::getenv("HOME") ? std::getenv("HOME") : "/tmp") + "/.ros";
     CellClientParams c;
     pnh.param<std::string>("output_root", output_root_, home + "/laam_builds");  // folder of the build folders
     pnh.param<std::string>("bridge_action", c.bridge_action, c.bridge_action);
@@ -69,20 +70,20 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     pnh.param<std::string>("height_map_topic", c.height_map_topic, c.height_map_topic);
     pnh.param("part_unit_scale", config_.part_unit_scale, 0.001);  // m per STL unit of goal part files (CAD: mm)
     pnh.param("default_part_size", config_.default_part_size, config_.default_part_size);  // [m, m, m]
-    pnh.param("scan_height", c.scan.height, c.scan.height);  // m
-    pnh.param("scan_margin", c.scan.margin, c.scan.margin);  // m
-    pnh.param("scan_width", c.scan.width, c.scan.width);     // m
-    pnh.param("scan_speed", c.scan.speed, c.scan.speed);     // m/s
-    pnh.param("scan_wait", c.scan_wait, 10.0);               // s (wall), for the assembled cloud after a pass
-    pnh.param("connect_timeout", c.connect_timeout, 10.0);   // s (wall), for the bridge action server
-    pnh.param("program_timeout", c.program_timeout, 0.0);    // s (wall) per program, 0 = none
+    pnh.param("scan_height", c.scan.height, c.scan.height);                                // m
+    pnh.param("scan_margin", c.scan.margin, c.scan.margin);                                // m
+    pnh.param("scan_width", c.scan.width, c.scan.width);                                   // m
+    pnh.param("scan_speed", c.scan.speed, c.scan.speed);                                   // m/s
+    pnh.param("scan_wait", c.scan_wait, 10.0);              // s (wall), for the assembled cloud after a pass
+    pnh.param("connect_timeout", c.connect_timeout, 10.0);  // s (wall), for the bridge action server
+    pnh.param("program_timeout", c.program_timeout, 0.0);   // s (wall) per program, 0 = none
     pnh.param("measure_after_correction", config_.measure_after_correction, true);
     pnh.param("max_cycles", config_.max_cycles, 100);
     // Nominal layers (Table 1).
     laam::NominalPathParams& nominal = config_.nominal;
-    pnh.param("hatch_spacing", nominal.zigzag.dx, nominal.zigzag.dx);       // m
-    pnh.param("print_speed", nominal.print_speed, nominal.print_speed);     // m/s
-    pnh.param("travel_speed", nominal.travel_speed, nominal.travel_speed);  // m/s
+    pnh.param("hatch_spacing", nominal.zigzag.dx, nominal.zigzag.dx);          // m
+    pnh.param("print_speed", nominal.print_speed, nominal.print_speed);        // m/s
+    pnh.param("travel_speed", nominal.travel_speed, nominal.travel_speed);     // m/s
     pnh.param("min_on_length", nominal.min_on_length, nominal.min_on_length);  // m
     // H_a after a correction is measured with these (the planner nodelet plans with its own, live ones).
     laam::PlannerParams& planner = config_.planner;
@@ -91,19 +92,24 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     laam::validateCellBuildConfig(config_);
     laam::validateScanPassParams(c.scan);
 
-    clients_ = std::make_unique<CellClients>(nh, c, [this] { return cancelRequested(); }, getName());
+    clients_ = std::make_unique<CellClients>(
+        nh, c, [this] { return cancelRequested(); }, getName());
     services_.push_back(pnh.advertiseService("pause", &CellSupervisorNodelet::onPause, this));
     services_.push_back(pnh.advertiseService("resume", &CellSupervisorNodelet::onResume, this));
     services_.push_back(pnh.advertiseService("scan_now", &CellSupervisorNodelet::onScanNow, this));
     services_.push_back(pnh.advertiseService("plan_now", &CellSupervisorNodelet::onPlanNow, this));
     services_.push_back(pnh.advertiseService("execute_correction", &CellSupervisorNodelet::onExecuteCorrection, this));
-    server_ = std::make_unique<BuildServer>(nh, "/laam/build", [this](const BuildPartGoalConstPtr& g) { onBuild(g); }, false);
+    server_ = std::make_unique<BuildServer>(
+        nh, "/laam/build", [this](const BuildPartGoalConstPtr& g) { onBuild(g); }, false);
     server_->start();
-    NODELET_INFO("CellSupervisor: /laam/build ready; builds are recorded under %s; bridge %s, twin %s", output_root_.c_str(),
-                 c.bridge_action.c_str(), c.twin_ns.empty() ? "none (real cell)" : c.twin_ns.c_str());
+    NODELET_INFO("CellSupervisor: /laam/build ready; builds are recorded under %s; bridge %s, twin %s",
+                 output_root_.c_str(), c.bridge_action.c_str(),
+                 c.twin_ns.empty() ? "none (real cell)" : c.twin_ns.c_str());
   }
 
-  bool cancelRequested() const { return shutdown_ || (server_ && server_->isActive() && server_->isPreemptRequested()); }
+  bool cancelRequested() const {
+    return shutdown_ || (server_ && server_->isActive() && server_->isPreemptRequested());
+  }
 
   // ---- the build action -------------------------------------------------------------------
 
@@ -127,9 +133,9 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     laam::BuildStrategy st;
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     pnh.param("hatch_angles", st.hatch_angles_rad, config_.nominal.hatch_angles_rad);  // rad, cycled over layers
-    pnh.param("nominal_edge_inset", st.nominal_edge_inset, 0.0);    // m
-    pnh.param("nominal_track_stride", st.nominal_track_stride, 1);  // count
-    pnh.param("correction_rounds", st.correction_rounds, 1);        // count per cycle
+    pnh.param("nominal_edge_inset", st.nominal_edge_inset, 0.0);                       // m
+    pnh.param("nominal_track_stride", st.nominal_track_stride, 1);                     // count
+    pnh.param("correction_rounds", st.correction_rounds, 1);                           // count per cycle
     pnh.param("final_fill_to_top", st.final_fill_to_top, false);
     pnh.param("final_peaks_below_top", st.final_peaks_below_top, false);
     ros::NodeHandle planner(clients_->params().planner_ns);  // its strategy as it is now (live-tunable there)
@@ -186,7 +192,8 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
       progress.onCycle(rec, ve);
       server_->publishFeedback(toFeedbackMsg(progress.feedback()));
       NODELET_INFO("cycle %d: %d layers, dh %.3f mm, %d correction layers, H_a %.3f mm, next %d", rec.cycle,
-                   rec.nominal_layers, rec.delta_h * 1e3, rec.correction_layers, rec.height_after * 1e3, rec.next_layers);
+                   rec.nominal_layers, rec.delta_h * 1e3, rec.correction_layers, rec.height_after * 1e3,
+                   rec.next_layers);
     };
     obs.cancelled = [&] {
       while (gate_.holding() && !cancelRequested() && ros::ok()) ros::WallDuration(0.05).sleep();
@@ -248,35 +255,44 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
 
   // Manual operations share the robot with builds: one at a time, or while a build is paused.
   bool onScanNow(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
-    return reply(gate_.manual("scan", server_->isActive(), [&] {
-      ros::Time stamp;
-      std::unique_lock<std::mutex> lock(mutex_);
-      const double top = last_top_;
-      const laam::Point3 lo = part_lo_, hi = part_hi_;
-      lock.unlock();
-      auto cloud = clients_->scanPart("manual", lo, hi, top, nullptr, 0, &stamp);
-      return "scanned " + std::to_string(cloud->size()) + " points";
-    }), res);
+    return reply(gate_.manual("scan", server_->isActive(),
+                              [&] {
+                                ros::Time stamp;
+                                std::unique_lock<std::mutex> lock(mutex_);
+                                const double top = last_top_;
+                                const laam::Point3 lo = part_lo_, hi = part_hi_;
+                                lock.unlock();
+                                auto cloud = clients_->scanPart("manual", lo, hi, top, nullptr, 0, &stamp);
+                                return "scanned " + std::to_string(cloud->size()) + " points";
+                              }),
+                 res);
   }
   bool onPlanNow(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
-    return reply(gate_.manual("plan", server_->isActive(), [&] {
-      std::unique_lock<std::mutex> lock(mutex_);
-      const double top = last_top_;
-      const std::string part = part_path_;
-      lock.unlock();
-      auto plan = clients_->planScan(ros::Time(), top, 0, laam::PlannerParams{}, part, nullptr);  // no top limit
-      std::ostringstream m;
-      m << "planned: dh " << plan.delta_h * 1e3 << " mm, " << plan.layers.size() << " correction layers";
-      return m.str();
-    }), res);
+    return reply(gate_.manual("plan", server_->isActive(),
+                              [&] {
+                                std::unique_lock<std::mutex> lock(mutex_);
+                                const double top = last_top_;
+                                const std::string part = part_path_;
+                                lock.unlock();
+                                auto plan = clients_->planScan(ros::Time(), top, 0, laam::PlannerParams{}, part,
+                                                               nullptr);  // no top limit
+                                std::ostringstream m;
+                                m << "planned: dh " << plan.delta_h * 1e3 << " mm, " << plan.layers.size()
+                                  << " correction layers";
+                                return m.str();
+                              }),
+                 res);
   }
   bool onExecuteCorrection(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
-    return reply(gate_.manual("execute the correction", server_->isActive(), [&] {
-      const ToolPathConstPtr path = clients_->lastPlannedPath();
-      if (!path || path->segments.empty()) throw std::runtime_error("there is no planned correction");
-      clients_->runProgram(*path, "manual correction", nullptr, 0);
-      return std::string("correction executed");
-    }), res);
+    return reply(gate_.manual("execute the correction", server_->isActive(),
+                              [&] {
+                                const ToolPathConstPtr path = clients_->lastPlannedPath();
+                                if (!path || path->segments.empty())
+                                  throw std::runtime_error("there is no planned correction");
+                                clients_->runProgram(*path, "manual correction", nullptr, 0);
+                                return std::string("correction executed");
+                              }),
+                 res);
   }
 
   std::string output_root_;

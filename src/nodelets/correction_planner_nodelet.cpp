@@ -36,9 +36,9 @@
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "laam_correction/cad/stl_slicer.hpp"
 #include "laam_correction/planner/correction_planner.hpp"
 #include "laam_correction/planner/deposition_region.hpp"
-#include "laam_correction/cad/stl_slicer.hpp"
 #include "ros_support/msg_conversions.hpp"
 #include "ros_support/plan_markers.hpp"
 
@@ -194,8 +194,8 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
     const auto sec = part_->slice(height, so);
     if (sec.empty()) {
       std::ostringstream m;
-      m << "the part has no cross-section at the nominal height " << height << " m (part spans "
-        << part_->min().z() << " .. " << part_->max().z() << " m)";
+      m << "the part has no cross-section at the nominal height " << height << " m (part spans " << part_->min().z()
+        << " .. " << part_->max().z() << " m)";
       throw laam::PlanningError(m.str());
     }
     if (sec.size() > 1)
@@ -208,8 +208,8 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
   // out_report / out_path (optional) receive the published messages (read-only afterwards).
   // anchor_top / fill_to_nearest: per request (the build's last cycle), see laam::PlannerParams.
   bool plan(const sensor_msgs::PointCloud2ConstPtr& msg, double max_top = std::numeric_limits<double>::infinity(),
-            laam_correction::DefectReport::Ptr* out_report = nullptr, laam_correction::ToolPath::Ptr* out_path = nullptr,
-            bool anchor_top = false, bool fill_to_nearest = false) {
+            laam_correction::DefectReport::Ptr* out_report = nullptr,
+            laam_correction::ToolPath::Ptr* out_path = nullptr, bool anchor_top = false, bool fill_to_nearest = false) {
     std::lock_guard<std::mutex> plan_lock(plan_mutex_);  // one plan at a time
     laam::PlannerParams params;
     double height;
@@ -277,9 +277,9 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
 
   std::string frame_;
   std::unique_ptr<laam::PartMesh> part_;
-  std::string part_error_;  // set when ~part_file was given but could not be used
-  std::string part_path_;   // file part_ was read from
-  double part_scale_ = 1.0; // its unit scale
+  std::string part_error_;   // set when ~part_file was given but could not be used
+  std::string part_path_;    // file part_ was read from
+  double part_scale_ = 1.0;  // its unit scale
   laam::PolygonWithHoles rectangle_;
 
   std::mutex mutex_;       // guards the fields below

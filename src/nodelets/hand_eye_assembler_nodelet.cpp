@@ -19,10 +19,10 @@
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <pcl/conversions.h>
 #include <cstdio>
 #include <deque>
 #include <mutex>
-#include <pcl/conversions.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <sstream>
 
@@ -50,8 +50,9 @@ class HandEyeAssemblerNodelet : public nodelet::Nodelet {
           !pnh.getParam("hand_eye/translation/z", tz) || !pnh.getParam("hand_eye/rotation/x", qx) ||
           !pnh.getParam("hand_eye/rotation/y", qy) || !pnh.getParam("hand_eye/rotation/z", qz) ||
           !pnh.getParam("hand_eye/rotation/w", qw))
-        throw std::invalid_argument("~hand_eye/translation/{x,y,z} and ~hand_eye/rotation/{x,y,z,w} are required "
-                                    "(load config/hand_eye.yaml into the nodelet's namespace)");
+        throw std::invalid_argument(
+            "~hand_eye/translation/{x,y,z} and ~hand_eye/rotation/{x,y,z,w} are required "
+            "(load config/hand_eye.yaml into the nodelet's namespace)");
       T_E_S = laam::makePose(Eigen::Vector3d(tx, ty, tz), qx, qy, qz, qw);
       assembler_.reset(new laam::ScanAssembler(ap, T_E_S));
     } catch (const std::exception& e) {
@@ -67,7 +68,8 @@ class HandEyeAssemblerNodelet : public nodelet::Nodelet {
       t.child_frame_id = sensor_frame_;
       static_broadcaster_.sendTransform(t);
     }
-    cloud_pub_ = nh.advertise<sensor_msgs::PointCloud2>(pnh.param<std::string>("output_topic", "/laam/scan/cloud"), 1, true);
+    cloud_pub_ =
+        nh.advertise<sensor_msgs::PointCloud2>(pnh.param<std::string>("output_topic", "/laam/scan/cloud"), 1, true);
     profile_sub_ = nh.subscribe(pnh.param<std::string>("input_topic", "/scancontrol_pointcloud"), 4000,
                                 &HandEyeAssemblerNodelet::onProfile, this);
     if (pnh.param("use_scan_trigger", false))
@@ -91,7 +93,8 @@ class HandEyeAssemblerNodelet : public nodelet::Nodelet {
       const sensor_msgs::PointCloud2::ConstPtr& msg = item.msg;
       std::string err;
       if (buffer_->canTransform(target_frame_, flange_frame_, msg->header.stamp, ros::Duration(0), &err)) {
-        const laam::Pose T = tf2::transformToEigen(buffer_->lookupTransform(target_frame_, flange_frame_, msg->header.stamp));
+        const laam::Pose T =
+            tf2::transformToEigen(buffer_->lookupTransform(target_frame_, flange_frame_, msg->header.stamp));
         points_.clear();
         if (!readProfile(*msg, points_)) {
           NODELET_ERROR_THROTTLE(5.0, "HandEyeAssembler: profile without float32 x/z fields: counted as no-pose drop");

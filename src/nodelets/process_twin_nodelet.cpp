@@ -12,14 +12,14 @@
 #include <laam_correction/RobotState.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
 #include <std_srvs/Trigger.h>
-#include <kdl/chainfksolverpos_recursive.hpp>
-#include <kdl_parser/kdl_parser.hpp>
-#include <sensor_msgs/JointState.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl_parser/kdl_parser.hpp>
 
 #include <map>
 #include <mutex>
@@ -38,33 +38,33 @@ class ProcessTwinNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     pnh.param<std::string>("frame_id", frame_, "workpiece");
     pnh.param<std::string>("tcp_frame", tcp_frame_, "laser_tcp");
-    const double res = pnh.param("resolution", 1e-4);  // m
+    const double res = pnh.param("resolution", 1e-4);                                    // m
     const double x_min = pnh.param("x_min", -0.030), x_max = pnh.param("x_max", 0.030);  // m
     const double y_min = pnh.param("y_min", -0.030), y_max = pnh.param("y_max", 0.030);  // m
-    substrate_z_ = pnh.param("substrate_z", 0.0);                                          // m
+    substrate_z_ = pnh.param("substrate_z", 0.0);                                        // m
     laam::DepositionParams d;
     d.powder_mass_flow = pnh.param("powder_mass_flow", d.powder_mass_flow);  // kg/s
-    d.density = pnh.param("density", d.density);                            // kg/m^3
+    d.density = pnh.param("density", d.density);                             // kg/m^3
     d.catchment_efficiency = pnh.param("catchment_efficiency", d.catchment_efficiency);
-    d.beam_diameter = pnh.param("beam_diameter", d.beam_diameter);           // m
-    d.capture_window = pnh.param("capture_window", d.capture_window);        // m
-    d.capture_depth = pnh.param("capture_depth", d.capture_depth);           // m, 0 = off
+    d.beam_diameter = pnh.param("beam_diameter", d.beam_diameter);                    // m
+    d.capture_window = pnh.param("capture_window", d.capture_window);                 // m
+    d.capture_depth = pnh.param("capture_depth", d.capture_depth);                    // m, 0 = off
     d.pool_levelling_time = pnh.param("pool_levelling_time", d.pool_levelling_time);  // s, 0 = off
-    d.focus_offset = pnh.param("focus_offset", d.focus_offset);              // m
-    d.heat_gain = pnh.param("heat_gain", d.heat_gain);                       // 1/s
-    d.heat_time_constant = pnh.param("heat_time_constant", d.heat_time_constant);  // s
-    d.heat_radius = pnh.param("heat_radius", d.heat_radius);                 // m
+    d.focus_offset = pnh.param("focus_offset", d.focus_offset);                       // m
+    d.heat_gain = pnh.param("heat_gain", d.heat_gain);                                // 1/s
+    d.heat_time_constant = pnh.param("heat_time_constant", d.heat_time_constant);     // s
+    d.heat_radius = pnh.param("heat_radius", d.heat_radius);                          // m
     d.flow_noise = pnh.param("flow_noise", d.flow_noise);
-    d.flow_noise_time = pnh.param("flow_noise_time", d.flow_noise_time);     // s
+    d.flow_noise_time = pnh.param("flow_noise_time", d.flow_noise_time);  // s
     d.seed = std::uint32_t(pnh.param("seed", int(d.seed)));
     // Nominal part for the volume error: a block centred at (x, y) of size (sx, sy), height H.
-    nominal_cx_ = pnh.param("nominal_center_x", 0.0);   // m
-    nominal_cy_ = pnh.param("nominal_center_y", 0.0);   // m
-    nominal_sx_ = pnh.param("nominal_size_x", 0.030);   // m
-    nominal_sy_ = pnh.param("nominal_size_y", 0.030);   // m
-    nominal_h_ = pnh.param("nominal_height", 0.016);    // m
-    const double publish_rate = pnh.param("publish_rate", 5.0);   // Hz, height map
-    cloud_stride_ = std::max(1, pnh.param("cloud_stride", 5));    // cells between cloud points
+    nominal_cx_ = pnh.param("nominal_center_x", 0.0);            // m
+    nominal_cy_ = pnh.param("nominal_center_y", 0.0);            // m
+    nominal_sx_ = pnh.param("nominal_size_x", 0.030);            // m
+    nominal_sy_ = pnh.param("nominal_size_y", 0.030);            // m
+    nominal_h_ = pnh.param("nominal_height", 0.016);             // m
+    const double publish_rate = pnh.param("publish_rate", 5.0);  // Hz, height map
+    cloud_stride_ = std::max(1, pnh.param("cloud_stride", 5));   // cells between cloud points
     try {
       initial_ = laam::makeHeightGrid(x_min, x_max, y_min, y_max, res, substrate_z_);
       twin_.reset(new laam::DepositionTwin(initial_, d));
@@ -79,8 +79,10 @@ class ProcessTwinNodelet : public nodelet::Nodelet {
     if (source != "joint_states" && source != "tf")
       throw std::runtime_error("ProcessTwin: ~tcp_source must be 'joint_states' or 'tf', not '" + source + "'");
     if (source == "joint_states") loadKinematics(pnh.param<std::string>("robot_description", "/robot_description"));
-    map_pub_ = nh.advertise<laam_correction::HeightMap>(pnh.param<std::string>("height_map_topic", "/laam/twin/height_map"), 1, true);
-    cloud_pub_ = nh.advertise<sensor_msgs::PointCloud2>(pnh.param<std::string>("cloud_topic", "/laam/twin/cloud"), 1, true);
+    map_pub_ = nh.advertise<laam_correction::HeightMap>(
+        pnh.param<std::string>("height_map_topic", "/laam/twin/height_map"), 1, true);
+    cloud_pub_ =
+        nh.advertise<sensor_msgs::PointCloud2>(pnh.param<std::string>("cloud_topic", "/laam/twin/cloud"), 1, true);
     // Deep queues: every joint state and laser event counts (in-process from the bridge, zero-copy).
     state_sub_ = nh.subscribe(pnh.param<std::string>("robot_state_topic", "/laam/robot/state"), 1000,
                               &ProcessTwinNodelet::onState, this);
@@ -108,10 +110,12 @@ class ProcessTwinNodelet : public nodelet::Nodelet {
     if (!ros::param::get(param, urdf) || urdf.empty())
       throw std::runtime_error("ProcessTwin: no URDF in parameter " + param);
     KDL::Tree tree;
-    if (!kdl_parser::treeFromString(urdf, tree)) throw std::runtime_error("ProcessTwin: cannot parse the URDF in " + param);
+    if (!kdl_parser::treeFromString(urdf, tree))
+      throw std::runtime_error("ProcessTwin: cannot parse the URDF in " + param);
     const std::string root = tree.getRootSegment()->first;
     if (!tree.getChain(root, tcp_frame_, tcp_chain_) || !tree.getChain(root, frame_, map_chain_))
-      throw std::runtime_error("ProcessTwin: no chain from '" + root + "' to '" + tcp_frame_ + "' and '" + frame_ + "' in the URDF");
+      throw std::runtime_error("ProcessTwin: no chain from '" + root + "' to '" + tcp_frame_ + "' and '" + frame_ +
+                               "' in the URDF");
     tcp_fk_.reset(new KDL::ChainFkSolverPos_recursive(tcp_chain_));
     map_fk_.reset(new KDL::ChainFkSolverPos_recursive(map_chain_));
     for (const KDL::Chain* c : {&tcp_chain_, &map_chain_})
@@ -154,7 +158,8 @@ class ProcessTwinNodelet : public nodelet::Nodelet {
     try {
       tf = buffer_->lookupTransform(frame_, tcp_frame_, ros::Time(0), ros::Duration(0));
     } catch (const tf2::TransformException& e) {
-      NODELET_WARN_THROTTLE(5.0, "ProcessTwin: no %s -> %s transform yet: %s", frame_.c_str(), tcp_frame_.c_str(), e.what());
+      NODELET_WARN_THROTTLE(5.0, "ProcessTwin: no %s -> %s transform yet: %s", frame_.c_str(), tcp_frame_.c_str(),
+                            e.what());
       return;
     }
     const auto& v = tf.transform.translation;
@@ -178,9 +183,10 @@ class ProcessTwinNodelet : public nodelet::Nodelet {
       have_laser_ = false;
     }
     if (follower_->longGaps() > gaps)
-      NODELET_WARN_THROTTLE(5.0, "ProcessTwin: %d TCP sample gap(s) longer than %.3f s with the laser on (longest %.3f s): "
-                            "material laid along the chord, the path there is unknown", follower_->longGaps(), max_gap_,
-                            follower_->longestGap());
+      NODELET_WARN_THROTTLE(5.0,
+                            "ProcessTwin: %d TCP sample gap(s) longer than %.3f s with the laser on (longest %.3f s): "
+                            "material laid along the chord, the path there is unknown",
+                            follower_->longGaps(), max_gap_, follower_->longestGap());
     if (twin_->depositedVolume() != deposited) dirty_ = true;
   }
 
@@ -238,8 +244,9 @@ class ProcessTwinNodelet : public nodelet::Nodelet {
     }
     std::ostringstream s;
     s.precision(9);
-    s << "{\"volume_error_m3\": " << err << ", \"deposited_volume_m3\": " << dep << ", \"nominal_height_m\": " << nominal_h_
-      << ", \"nominal_size_m\": [" << nominal_sx_ << ", " << nominal_sy_ << "]}";
+    s << "{\"volume_error_m3\": " << err << ", \"deposited_volume_m3\": " << dep
+      << ", \"nominal_height_m\": " << nominal_h_ << ", \"nominal_size_m\": [" << nominal_sx_ << ", " << nominal_sy_
+      << "]}";
     res.success = true;
     res.message = s.str();
     return true;

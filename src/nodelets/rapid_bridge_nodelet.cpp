@@ -14,11 +14,11 @@
 //   /clock              rosgraph_msgs/Clock          controller clock (only with ~publish_clock)
 #include <actionlib/server/action_server.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 #include <std_srvs/Trigger.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <memory>
 #include <mutex>
@@ -31,8 +31,8 @@
 #include "laam_correction/abb/rws_client.hpp"
 #include "ros_support/bridge_conversions.hpp"
 #include "ros_support/goal_registry.hpp"
-#include "ros_support/ros_param_source.hpp"
 #include "ros_support/msg_conversions.hpp"
+#include "ros_support/ros_param_source.hpp"
 
 namespace laam_correction {
 
@@ -74,7 +74,7 @@ class RapidBridgeNodelet : public nodelet::Nodelet {
   std::unique_ptr<laam::ProgramRunner> runner_;  // after rws_: destroyed first
 
   GoalRegistry<GoalHandle> goals_;  // ~execute goals by ProgramJob::goal
-  std::mutex clock_mutex_;  // guards the two below
+  std::mutex clock_mutex_;          // guards the two below
   bool have_clock_ = false;
   ros::Time last_controller_time_;
   ros::Time last_clock_published_;  // EGM thread only
@@ -121,16 +121,14 @@ void RapidBridgeNodelet::onInit() {
                options_.egm_bind_address.c_str(), runner_->egmPort(), publish_clock_ ? "true" : "false");
   runner_->start();
   // Wall timer: with use_sim_time, ROS time only moves while the controller streams.
-  state_timer_ = nh.createWallTimer(ros::WallDuration(0.1), [this](const ros::WallTimerEvent&) {
-    publishState();
-  });
+  state_timer_ = nh.createWallTimer(ros::WallDuration(0.1), [this](const ros::WallTimerEvent&) { publishState(); });
   program_sub_ = pnh.subscribe("program", 2, &RapidBridgeNodelet::programCallback, this);
   stop_srv_ = pnh.advertiseService("stop", &RapidBridgeNodelet::stopService, this);
   // ActionServer (not SimpleActionServer): goal and cancel callbacks only hand work to the
   // runner's worker thread, so the nodelet's callback queue never blocks on a running program.
   action_server_ = std::make_unique<ExecuteServer>(
-      pnh, "execute", [this](GoalHandle g) { goalCallback(g); },
-      [this](GoalHandle g) { cancelCallback(g); }, /*auto_start=*/false);
+      pnh, "execute", [this](GoalHandle g) { goalCallback(g); }, [this](GoalHandle g) { cancelCallback(g); },
+      /*auto_start=*/false);
   action_server_->start();
 }
 
@@ -140,47 +138,50 @@ void RapidBridgeNodelet::loadParameters(ros::NodeHandle& pnh) {
   pnh.param("port", rws_options_.port, 80);                        // RWS 1.0 HTTP port
   pnh.param<std::string>("user", rws_options_.user, "Default User");
   pnh.param<std::string>("password", rws_options_.password, "robotics");
-  pnh.param<std::string>("task", rws_options_.task, "T_ROB1");     // RAPID motion task
+  pnh.param<std::string>("task", rws_options_.task, "T_ROB1");  // RAPID motion task
   pnh.param<std::string>("mastership_domain", rws_options_.mastership_domain, "rapid");
   pnh.param("connect_timeout", rws_options_.connect_timeout, 2.0);  // s
   pnh.param("request_timeout", rws_options_.request_timeout, 5.0);  // s
   // EGM (the controller's UdpUc device points at this port).
-  pnh.param("egm_port", options_.egm_port, 6510);                                  // UDP port
+  pnh.param("egm_port", options_.egm_port, 6510);  // UDP port
   pnh.param<std::string>("egm_bind_address", options_.egm_bind_address, "0.0.0.0");
-  pnh.param("egm_timeout", options_.egm_timeout, 0.5);                              // s (wall)
+  pnh.param("egm_timeout", options_.egm_timeout, 0.5);  // s (wall)
   pnh.param("require_egm", options_.require_egm, true);
   pnh.param("require_motors_on", options_.require_motors_on, true);
   // Supervision periods.
-  pnh.param("poll_period", options_.poll_period, 0.02);            // s (wall)
-  pnh.param("status_period", options_.status_period, 0.5);         // s (wall)
-  pnh.param("start_grace", options_.start_grace, 1.0);             // s (wall)
-  pnh.param("fault_retry_time", options_.fault_retry_time, 5.0);   // s (wall)
+  pnh.param("poll_period", options_.poll_period, 0.02);                   // s (wall)
+  pnh.param("status_period", options_.status_period, 0.5);                // s (wall)
+  pnh.param("start_grace", options_.start_grace, 1.0);                    // s (wall)
+  pnh.param("fault_retry_time", options_.fault_retry_time, 5.0);          // s (wall)
   pnh.param("max_program_duration", options_.max_program_duration, 0.0);  // s (wall), 0 = none
-  pnh.param("feedback_period", options_.feedback_period, 0.1);              // s (wall), action feedback
+  pnh.param("feedback_period", options_.feedback_period, 0.1);            // s (wall), action feedback
   // Simulation: take RobotState.laser_on from the EGM test signals the controller emulator sends
   // (its outputs at the EGM rate, stamped with the controller clock) instead of RWS polling, which
   // is 0.2 s of controller time late at time scale 10. Never on a real IRC5.
   pnh.param("laser_state_from_egm", options_.laser_state_from_egm, false);
   pnh.param("egm_laser_signal", options_.egm_laser_signal, 0);  // index into EgmRobot.testSignals
-  pnh.param("egm_scan_trigger_signal", options_.egm_scan_signal, 1);  // index into EgmRobot.testSignals (with laser_state_from_egm)
+  pnh.param("egm_scan_trigger_signal", options_.egm_scan_signal,
+            1);  // index into EgmRobot.testSignals (with laser_state_from_egm)
   // Time.
   pnh.param("publish_clock", publish_clock_, false);
   pnh.param("stamp_with_controller_time", stamp_with_controller_time_, publish_clock_);
-  joint_names_ = {"joint_1", "joint_2", "joint_3", "joint_4", "joint_5", "joint_6",
-                  "positioner_joint_1", "positioner_joint_2"};
+  joint_names_ = {"joint_1",           "joint_2", "joint_3", "joint_4", "joint_5", "joint_6", "positioner_joint_1",
+                  "positioner_joint_2"};
   pnh.param("joint_names", joint_names_, joint_names_);  // 6 robot + external axes, EGM order
   // Validation: work envelope (m, workpiece frame) and speed limits (m/s).
-  std::vector<double> emin{options_.limits.envelope_min.x(), options_.limits.envelope_min.y(), options_.limits.envelope_min.z()};
-  std::vector<double> emax{options_.limits.envelope_max.x(), options_.limits.envelope_max.y(), options_.limits.envelope_max.z()};
+  std::vector<double> emin{options_.limits.envelope_min.x(), options_.limits.envelope_min.y(),
+                           options_.limits.envelope_min.z()};
+  std::vector<double> emax{options_.limits.envelope_max.x(), options_.limits.envelope_max.y(),
+                           options_.limits.envelope_max.z()};
   pnh.param("envelope_min", emin, emin);  // [x, y, z] m
   pnh.param("envelope_max", emax, emax);  // [x, y, z] m
   if (emin.size() != 3 || emax.size() != 3)
     throw std::invalid_argument("RapidBridge: ~envelope_min / ~envelope_max need 3 values (m)");
   options_.limits.envelope_min = laam::Point3(emin[0], emin[1], emin[2]);
   options_.limits.envelope_max = laam::Point3(emax[0], emax[1], emax[2]);
-  pnh.param("min_speed", options_.limits.min_speed, options_.limits.min_speed);                     // m/s
+  pnh.param("min_speed", options_.limits.min_speed, options_.limits.min_speed);                                   // m/s
   pnh.param("max_deposition_speed", options_.limits.max_deposition_speed, options_.limits.max_deposition_speed);  // m/s
-  pnh.param("max_travel_speed", options_.limits.max_travel_speed, options_.limits.max_travel_speed);  // m/s
+  pnh.param("max_travel_speed", options_.limits.max_travel_speed, options_.limits.max_travel_speed);              // m/s
   laam::checkProgramLimits(options_.limits);
   // RAPID generation (docs/rapid.md): travel, laser switching, tool and work object, read by the
   // same reader laam_experiment uses on config/bridge.yaml (rapid_print_config.hpp).
@@ -190,8 +191,8 @@ void RapidBridgeNodelet::loadParameters(ros::NodeHandle& pnh) {
   pnh.param("scan_speed", options_.scan_options.scan_speed, options_.scan_options.scan_speed);  // m/s
   options_.scan_options.tool.head_offset = laam::readVector3(
       params, "scanner_tool_offset", options_.scan_options.tool.head_offset, "RapidBridge");  // m, ABB tool0
-  options_.scan_options.tool.orientation = laam::readQuaternion(
-      params, "scanner_tool_orientation", options_.scan_options.tool.orientation, "RapidBridge");
+  options_.scan_options.tool.orientation =
+      laam::readQuaternion(params, "scanner_tool_orientation", options_.scan_options.tool.orientation, "RapidBridge");
   laam::shareCommonScanOptions(options_);  // one payload on the flange, one work object
   options_.request_timeout = rws_options_.request_timeout;
 }
@@ -283,10 +284,9 @@ void RapidBridgeNodelet::goalCallback(GoalHandle goal) {
   fb.state = "validating";
   goal.publishFeedback(fb);
   laam::ProgramJob job;
-  std::string reason = runner_->shuttingDown()
-                           ? std::string("the bridge is shutting down")
-                           : runner_->prepare(fromToolPathMsg(request->path), request->path.kind,
-                                              request->path.header.frame_id, &job);
+  std::string reason = runner_->shuttingDown() ? std::string("the bridge is shutting down")
+                                               : runner_->prepare(fromToolPathMsg(request->path), request->path.kind,
+                                                                  request->path.header.frame_id, &job);
   if (reason.empty()) {
     job.goal = goals_.add(goal);  // before enqueue: the runner may report at once
     const std::uint64_t id = job.goal;

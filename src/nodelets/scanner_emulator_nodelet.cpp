@@ -36,9 +36,9 @@ class ScannerEmulatorNodelet : public nodelet::Nodelet {
     pnh.param<std::string>("topic_name", topic_, "/scancontrol_pointcloud");
     pnh.param<std::string>("serial", serial_, "emulated-2950-50");
     pnh.param<std::string>("world_frame", world_frame_, "workpiece");
-    p.z_start = pnh.param("z_start", p.z_start);          // m
-    p.z_mid = pnh.param("z_mid", p.z_mid);                // m
-    p.z_end = pnh.param("z_end", p.z_end);                // m
+    p.z_start = pnh.param("z_start", p.z_start);              // m
+    p.z_mid = pnh.param("z_mid", p.z_mid);                    // m
+    p.z_end = pnh.param("z_end", p.z_end);                    // m
     p.width_start = pnh.param("width_start", p.width_start);  // m
     p.width_mid = pnh.param("width_mid", p.width_mid);        // m
     p.width_end = pnh.param("width_end", p.width_end);        // m
@@ -56,14 +56,14 @@ class ScannerEmulatorNodelet : public nodelet::Nodelet {
     p.shiny_dropout_probability = pnh.param("shiny_dropout_probability", p.shiny_dropout_probability);
     p.max_profile_rate = pnh.param("max_profile_rate", p.max_profile_rate);  // Hz
     p.seed = std::uint32_t(pnh.param("seed", int(p.seed)));
-    rate_ = pnh.param("profile_rate", 500.0);            // Hz
+    rate_ = pnh.param("profile_rate", 500.0);  // Hz
     // Wall time: tf latency is a wall-clock matter (another process, a loaded machine), and in
     // fast simulated time a ROS-time bound would drop profiles whenever tf is a few ms late.
-    tf_timeout_ = pnh.param("tf_timeout", 0.5);          // s (wall): give up on a stamp after this
+    tf_timeout_ = pnh.param("tf_timeout", 0.5);  // s (wall): give up on a stamp after this
     // tf arrives in bursts (another process), so a backlog of stamps is normal and is worked off
     // at once; only a real stall (machine far too slow) skips, with a warning, so that profiles
     // do not arrive long after the pass.
-    max_backlog_ = pnh.param("max_backlog", 2.0);        // s (ROS time) of profiles behind the latest pose
+    max_backlog_ = pnh.param("max_backlog", 2.0);           // s (ROS time) of profiles behind the latest pose
     const double period = pnh.param("batch_period", 0.01);  // s, profiles are generated in batches
     try {
       model_.reset(new laam::ScannerModel(p));
@@ -139,21 +139,22 @@ class ScannerEmulatorNodelet : public nodelet::Nodelet {
       waiting_ = false;
     }
     if (!idle) try {
-      // Behind the latest pose that is also in the past (tf and /clock arrive on different
-      // connections; either may be ahead).
-      const ros::Time latest = buffer_->lookupTransform(world_frame_, frame_, ros::Time(0)).header.stamp;
-      const ros::Time head = std::min(latest, until);
-      if (!latest.isZero() && head - next_ > ros::Duration(max_backlog_)) {
-        const double behind = (head - next_).toSec();
-        skipped_ += static_cast<std::uint64_t>(behind * rate_);
-        next_ = head - ros::Duration(max_backlog_);
-        NODELET_WARN_THROTTLE(10.0, "ScannerEmulator: ray casting %.3f s behind the robot; %llu profile stamps skipped "
-                              "so far (machine too slow for profile_rate %.0f Hz at this time scale)",
-                              behind, static_cast<unsigned long long>(skipped_), rate_);
+        // Behind the latest pose that is also in the past (tf and /clock arrive on different
+        // connections; either may be ahead).
+        const ros::Time latest = buffer_->lookupTransform(world_frame_, frame_, ros::Time(0)).header.stamp;
+        const ros::Time head = std::min(latest, until);
+        if (!latest.isZero() && head - next_ > ros::Duration(max_backlog_)) {
+          const double behind = (head - next_).toSec();
+          skipped_ += static_cast<std::uint64_t>(behind * rate_);
+          next_ = head - ros::Duration(max_backlog_);
+          NODELET_WARN_THROTTLE(10.0,
+                                "ScannerEmulator: ray casting %.3f s behind the robot; %llu profile stamps skipped "
+                                "so far (machine too slow for profile_rate %.0f Hz at this time scale)",
+                                behind, static_cast<unsigned long long>(skipped_), rate_);
+        }
+      } catch (const tf2::TransformException&) {
+        // No pose at all yet: handled below.
       }
-    } catch (const tf2::TransformException&) {
-      // No pose at all yet: handled below.
-    }
     while (next_ <= until) {
       geometry_msgs::TransformStamped tf;
       try {
@@ -225,11 +226,11 @@ class ScannerEmulatorNodelet : public nodelet::Nodelet {
 
   std::string frame_, topic_, serial_, world_frame_;
   double rate_ = 500, tf_timeout_ = 0.5, max_backlog_ = 2.0, map_offset_z_ = 0;
-  std::uint64_t skipped_ = 0;      // profile stamps skipped because ray casting fell behind
+  std::uint64_t skipped_ = 0;  // profile stamps skipped because ray casting fell behind
   bool external_trigger_ = false, triggered_ = false;
-  ros::Time trigger_off_;          // stamp of the last trigger switch-off
+  ros::Time trigger_off_;  // stamp of the last trigger switch-off
   ros::Subscriber state_sub_;
-  bool waiting_ = false;           // the stamp next_ is waiting for its tf since waiting_since_
+  bool waiting_ = false;  // the stamp next_ is waiting for its tf since waiting_since_
   ros::WallTime waiting_since_;
   std::unique_ptr<laam::ScannerModel> model_;
   std::unique_ptr<tf2_ros::Buffer> buffer_;

@@ -35,10 +35,11 @@ CellClients::CellClients(const ros::NodeHandle& nh, const CellClientParams& para
       last_map_ = m;
     });
   }
-  scan_sub_ = nh_.subscribe<sensor_msgs::PointCloud2>(p_.scan_topic, 1, [this](const sensor_msgs::PointCloud2ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    last_scan_ = m;
-  });
+  scan_sub_ =
+      nh_.subscribe<sensor_msgs::PointCloud2>(p_.scan_topic, 1, [this](const sensor_msgs::PointCloud2ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        last_scan_ = m;
+      });
   plan_sub_ = nh_.subscribe<ToolPath>("/laam/plan/toolpath", 1, [this](const ToolPathConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     last_plan_ = m;
@@ -79,7 +80,8 @@ void CellClients::runProgram(const ToolPath& path, const std::string& what, laam
   const auto result = bridge_->getResult();
   if (record && result) {
     for (std::size_t k = 0; k < result->module_names.size() && k < result->module_texts.size(); ++k)
-      record->writeCycleFile(cycle, "rapid/" + laam::fileSafe(what) + "_" + laam::fileSafe(result->module_names[k]) + ".mod",
+      record->writeCycleFile(cycle,
+                             "rapid/" + laam::fileSafe(what) + "_" + laam::fileSafe(result->module_names[k]) + ".mod",
                              result->module_texts[k]);
   }
   const std::string message = result ? result->message : bridge_->getState().getText();

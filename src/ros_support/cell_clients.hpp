@@ -32,16 +32,16 @@ struct Cancelled : std::runtime_error {
 
 /// Names and waits of the supervisor's clients (CellSupervisor parameters, docs/cell.md).
 struct CellClientParams {
-  std::string bridge_action = "/laam/rapid_bridge/execute";     ///< ExecuteProgram action
-  std::string assembler_ns = "/laam/hand_eye_assembler";        ///< its ~start, ~stop
-  std::string scan_topic = "/laam/scan/cloud";                  ///< assembled scans
-  std::string planner_ns = "/laam/correction_planner";          ///< its ~plan_at
-  std::string twin_ns;                                          ///< "" on the real cell
-  std::string height_map_topic = "/laam/twin/height_map";       ///< the twin's surface
-  double scan_wait = 10.0;        ///< s (wall), for the assembled cloud after a pass
-  double connect_timeout = 10.0;  ///< s (wall), for a server to appear
-  double program_timeout = 0.0;   ///< s (wall) per program, 0 = none
-  laam::ScanPassParams scan;      ///< the scan program's geometry
+  std::string bridge_action = "/laam/rapid_bridge/execute";  ///< ExecuteProgram action
+  std::string assembler_ns = "/laam/hand_eye_assembler";     ///< its ~start, ~stop
+  std::string scan_topic = "/laam/scan/cloud";               ///< assembled scans
+  std::string planner_ns = "/laam/correction_planner";       ///< its ~plan_at
+  std::string twin_ns;                                       ///< "" on the real cell
+  std::string height_map_topic = "/laam/twin/height_map";    ///< the twin's surface
+  double scan_wait = 10.0;                                   ///< s (wall), for the assembled cloud after a pass
+  double connect_timeout = 10.0;                             ///< s (wall), for a server to appear
+  double program_timeout = 0.0;                              ///< s (wall) per program, 0 = none
+  laam::ScanPassParams scan;                                 ///< the scan program's geometry
 };
 
 /// The ROS clients and subscriptions of the supervisor; one build or manual step at a time.
@@ -70,8 +70,9 @@ class CellClients {
   /// Step 3 through the planner's ~plan_at: the scan stamped `stamp` (zero: the latest) at
   /// nominal_top, on part_file (metres; empty: the planner's own). params: what the runner
   /// decides per cycle (max_top, anchor_top, fill_to_nearest); the rest are the planner's live ones.
-  laam::CorrectionPlan planScan(const ros::Time& stamp, double nominal_top, int cycle, const laam::PlannerParams& params,
-                                const std::string& part_file, laam::BuildRecord* record);
+  laam::CorrectionPlan planScan(const ros::Time& stamp, double nominal_top, int cycle,
+                                const laam::PlannerParams& params, const std::string& part_file,
+                                laam::BuildRecord* record);
 
   /// Simulation: a fresh substrate with this powder-flow seed (nothing on the real cell).
   void resetTwin(unsigned seed);
@@ -120,9 +121,9 @@ class RosCell : public laam::CellBackend {
   laam::CorrectionPlan plan(const laam::Cloud& scan, const laam::PolygonWithHoles& section,
                             const laam::PlannerParams& params, int cycle) override;
 
-  int cycle = 1;                  ///< the running cycle (set by the observer)
-  double layer_height = 0.0005;   ///< m, h of the build
-  double nominal_top = 0.0;       ///< m, what the part should measure now (set by the observer)
+  int cycle = 1;                 ///< the running cycle (set by the observer)
+  double layer_height = 0.0005;  ///< m, h of the build
+  double nominal_top = 0.0;      ///< m, what the part should measure now (set by the observer)
 
  private:
   CellClients& clients_;

@@ -30,12 +30,18 @@ std_msgs::ColorRGBA clusterColour(int id) {
   const int i = static_cast<int>(h);
   const float f = static_cast<float>(h - i), q = 1.0f - f;
   switch (i % 6) {
-    case 0: return rgba(1, f, 0);
-    case 1: return rgba(q, 1, 0);
-    case 2: return rgba(0, 1, f);
-    case 3: return rgba(0, q, 1);
-    case 4: return rgba(f, 0, 1);
-    default: return rgba(1, 0, q);
+    case 0:
+      return rgba(1, f, 0);
+    case 1:
+      return rgba(q, 1, 0);
+    case 2:
+      return rgba(0, 1, f);
+    case 3:
+      return rgba(0, q, 1);
+    case 4:
+      return rgba(f, 0, 1);
+    default:
+      return rgba(1, 0, q);
   }
 }
 

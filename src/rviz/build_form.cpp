@@ -127,8 +127,8 @@ void BuildForm::setSettings(const BuildSettings& s) {
 void BuildForm::setControls(const RunControls& c) {
   start_->setEnabled(c.start);
   start_->setToolTip(c.supervisor_running ? "Send the build goal" : "The supervisor (action server) is not running");
-  for (QWidget* w : std::initializer_list<QWidget*>{part_file_, browse_, layer_height_, cycle_height_,
-                                                    total_height_, correction_, seed_})
+  for (QWidget* w : std::initializer_list<QWidget*>{part_file_, browse_, layer_height_, cycle_height_, total_height_,
+                                                    correction_, seed_})
     w->setEnabled(c.settings_editable);
   pause_->setEnabled(c.pause);
   resume_->setEnabled(c.resume);
@@ -136,8 +136,8 @@ void BuildForm::setControls(const RunControls& c) {
 }
 
 void BuildForm::onBrowse() {
-  const QString f = QFileDialog::getOpenFileName(this, "Part to build", part_file_->text(),
-                                                 "STL files (*.stl *.STL);;All files (*)");
+  const QString f =
+      QFileDialog::getOpenFileName(this, "Part to build", part_file_->text(), "STL files (*.stl *.STL);;All files (*)");
   if (!f.isEmpty()) part_file_->setText(f);
 }
 

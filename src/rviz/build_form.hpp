@@ -26,12 +26,12 @@ struct BuildSettings {
 
 /// Which run actions are possible now (the panel decides from the cell's state).
 struct RunControls {
-  bool start = false;              ///< Start enabled
-  bool pause = false;              ///< Pause enabled
-  bool resume = false;             ///< Resume enabled
-  bool cancel = false;             ///< Cancel enabled
-  bool settings_editable = true;   ///< false while this panel's goal runs
-  bool supervisor_running = false; ///< picks Start's tooltip
+  bool start = false;               ///< Start enabled
+  bool pause = false;               ///< Pause enabled
+  bool resume = false;              ///< Resume enabled
+  bool cancel = false;              ///< Cancel enabled
+  bool settings_editable = true;    ///< false while this panel's goal runs
+  bool supervisor_running = false;  ///< picks Start's tooltip
 };
 
 /// Build settings form with Start / Cancel / Pause / Resume.

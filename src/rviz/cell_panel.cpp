@@ -10,9 +10,9 @@
 #include "planner_params_box.hpp"
 #include "progress_view.hpp"
 
-#include <pluginlib/class_list_macros.hpp>
 #include <rviz/visualization_manager.h>
 #include <std_srvs/Trigger.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <QFrame>
 #include <QScrollArea>
@@ -23,8 +23,7 @@ namespace laam_correction {
 
 namespace {
 
-const char* const kTriggerServices[] = {"pause", "resume", "scan_now", "plan_now",
-                                        "execute_correction"};
+const char* const kTriggerServices[] = {"pause", "resume", "scan_now", "plan_now", "execute_correction"};
 
 // Defaults: the core library's (paper / authors') values, SI.
 std::vector<PlannerParamDef> plannerParams() {
@@ -106,8 +105,7 @@ QWidget* CellPanel::buildUi() {
   progress_ = new ProgressView;
   params_ = new PlannerParamsBox(plannerParams(), kPlannerNs);
   log_ = new LogView;
-  for (QWidget* w : std::initializer_list<QWidget*>{status_, build_, manual_, progress_, params_})
-    v->addWidget(w);
+  for (QWidget* w : std::initializer_list<QWidget*>{status_, build_, manual_, progress_, params_}) v->addWidget(w);
   v->addWidget(log_, 1);
 
   connect(build_, &BuildForm::startRequested, this, &CellPanel::onStart);
@@ -131,9 +129,8 @@ void CellPanel::setupRos() {
   const auto post = poster();
   client_ = std::make_unique<Client>(nh_, kBuildAction, false);
   report_sub_ = nh_.subscribe<laam_correction::DefectReport>(
-      kReportTopic, 5, [this, post](const laam_correction::DefectReport::ConstPtr& msg) {
-        post([this, msg] { handleReport(*msg); });
-      });
+      kReportTopic, 5,
+      [this, post](const laam_correction::DefectReport::ConstPtr& msg) { post([this, msg] { handleReport(*msg); }); });
   robot_sub_ = nh_.subscribe<laam_correction::RobotState>(
       kRobotStateTopic, 5, [this, post](const laam_correction::RobotState::ConstPtr& msg) {
         post([this, msg] { handleRobotState(*msg); });
@@ -151,7 +148,8 @@ void CellPanel::setupRos() {
       std::string(kBuildAction) + "/feedback", 20,
       [this, post](const laam_correction::BuildPartActionFeedback::ConstPtr& msg) {
         post([this, msg] {
-          if (foreign_active_ && !goal_active_ && msg->status.goal_id.id == foreign_goal_.id) showFeedback(msg->feedback);
+          if (foreign_active_ && !goal_active_ && msg->status.goal_id.id == foreign_goal_.id)
+            showFeedback(msg->feedback);
         });
       });
   cancel_pub_ = nh_.advertise<actionlib_msgs::GoalID>(std::string(kBuildAction) + "/cancel", 1);
@@ -172,9 +170,15 @@ void CellPanel::log(LogSeverity severity, const QString& text) {
   // Also to rosout, so the console and the headless test see what the operator sees.
   const std::string s = "CellPanel: " + text.toStdString();
   switch (severity) {
-    case LogSeverity::Info: ROS_INFO_STREAM_NAMED("laam_cell_panel", s); break;
-    case LogSeverity::Warn: ROS_WARN_STREAM_NAMED("laam_cell_panel", s); break;
-    case LogSeverity::Error: ROS_ERROR_STREAM_NAMED("laam_cell_panel", s); break;
+    case LogSeverity::Info:
+      ROS_INFO_STREAM_NAMED("laam_cell_panel", s);
+      break;
+    case LogSeverity::Warn:
+      ROS_WARN_STREAM_NAMED("laam_cell_panel", s);
+      break;
+    case LogSeverity::Error:
+      ROS_ERROR_STREAM_NAMED("laam_cell_panel", s);
+      break;
   }
 }
 
@@ -245,7 +249,8 @@ void CellPanel::onCancel() {
   if (!goal_active_ && foreign_active_) {
     const actionlib_msgs::GoalID id = foreign_goal_;
     onRosThread([this, id] { cancel_pub_.publish(id); });
-    log(LogSeverity::Warn, "cancel requested for the build started elsewhere: the supervisor stops the robot with the laser off");
+    log(LogSeverity::Warn,
+        "cancel requested for the build started elsewhere: the supervisor stops the robot with the laser off");
     return;
   }
   if (!goal_active_) return;
@@ -280,12 +285,11 @@ void CellPanel::callTrigger(const std::string& service, const QString& what) {
                                          });
 }
 
-void CellPanel::onTriggerDone(const std::string& service, const QString& what, bool reached,
-                              bool success, const QString& message) {
+void CellPanel::onTriggerDone(const std::string& service, const QString& what, bool reached, bool success,
+                              const QString& message) {
   pending_calls_.erase(service);
   if (!reached) {
-    log(LogSeverity::Error, what + " failed: the supervisor did not answer on " +
-                                QString::fromStdString(service));
+    log(LogSeverity::Error, what + " failed: the supervisor did not answer on " + QString::fromStdString(service));
   } else if (!success) {
     log(LogSeverity::Error, what + " refused: " + (message.isEmpty() ? QString("no reason given") : message));
   } else {
@@ -312,13 +316,15 @@ void CellPanel::handleBuildStatus(const actionlib_msgs::GoalStatusArray& status)
   using actionlib_msgs::GoalStatus;
   const GoalStatus* running = nullptr;
   for (const auto& g : status.status_list) {
-    const bool live = g.status == GoalStatus::PENDING || g.status == GoalStatus::ACTIVE ||
-                      g.status == GoalStatus::PREEMPTING;
+    const bool live =
+        g.status == GoalStatus::PENDING || g.status == GoalStatus::ACTIVE || g.status == GoalStatus::PREEMPTING;
     if (!live) continue;
     // This panel's own build is followed through its client; remember its id so that a late
     // status message about it is not taken for someone else's build.
-    if (goal_active_) own_goal_ids_.insert(g.goal_id.id);
-    else if (!own_goal_ids_.count(g.goal_id.id)) running = &g;
+    if (goal_active_)
+      own_goal_ids_.insert(g.goal_id.id);
+    else if (!own_goal_ids_.count(g.goal_id.id))
+      running = &g;
   }
   if (goal_active_) return;
   if (running && (!foreign_active_ || running->goal_id.id != foreign_goal_.id)) {
@@ -346,9 +352,9 @@ void CellPanel::handleDone(int generation, const actionlib::SimpleClientGoalStat
   goal_active_ = false;
   paused_ = false;
   using S = actionlib::SimpleClientGoalState;
-  LogSeverity sev = state == S::SUCCEEDED ? LogSeverity::Info
+  LogSeverity sev = state == S::SUCCEEDED                             ? LogSeverity::Info
                     : (state == S::PREEMPTED || state == S::RECALLED) ? LogSeverity::Warn
-                                                                     : LogSeverity::Error;
+                                                                      : LogSeverity::Error;
   if (state == S::SUCCEEDED) {
     progress_->setProgress(1.0);
     progress_->showStep("done");
@@ -411,12 +417,12 @@ void CellPanel::onPoll() {
     server_connected_ = connected;
     server_known_ = true;
   }
-  status_->showSupervisor(connected ? (goal_active_ || foreign_active_
-                                           ? QString(paused_ ? "paused" : "building") +
-                                                 (goal_active_ ? "" : " (started elsewhere)")
-                                           : QString("idle, ready"))
-                                    : QString("not running"),
-                          connected);
+  status_->showSupervisor(
+      connected ? (goal_active_ || foreign_active_
+                       ? QString(paused_ ? "paused" : "building") + (goal_active_ ? "" : " (started elsewhere)")
+                       : QString("idle, ready"))
+                : QString("not running"),
+      connected);
 
   const bool planner = ok && planner_->running();
   if (planner != planner_present_ || !planner_known_) {

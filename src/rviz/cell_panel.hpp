@@ -95,7 +95,7 @@ class CellPanel : public rviz::Panel {
   void callTrigger(const std::string& service, const QString& what);
   void onTriggerDone(const std::string& service, const QString& what, bool reached, bool success,
                      const QString& message);
-  void onRosThread(std::function<void()> f);  // runs f on the panel's ROS callback queue
+  void onRosThread(std::function<void()> f);                  // runs f on the panel's ROS callback queue
   std::function<void(std::function<void()>)> poster() const;  // posts to the GUI thread
 
   // GUI-thread handlers of posted ROS data.
@@ -127,17 +127,17 @@ class CellPanel : public rviz::Panel {
   bool server_connected_ = false;
   bool server_known_ = false;  // connection state logged at least once
   bool goal_active_ = false;
-  bool foreign_active_ = false;        // a build started elsewhere is running
+  bool foreign_active_ = false;  // a build started elsewhere is running
   actionlib_msgs::GoalID foreign_goal_;
   std::set<std::string> own_goal_ids_;  // goals this panel sent (seen on the status topic)
   bool paused_ = false;
-  bool plan_ready_ = false;    // last report asked for correction layers not executed yet
+  bool plan_ready_ = false;  // last report asked for correction layers not executed yet
   int goal_generation_ = 0;
   double goal_layer_height_ = 0.0;
   bool planner_present_ = false;
   bool planner_known_ = false;
-  std::set<std::string> services_;        // supervisor / planner services seen running
-  std::set<std::string> pending_calls_;   // Trigger services with a call in flight
+  std::set<std::string> services_;       // supervisor / planner services seen running
+  std::set<std::string> pending_calls_;  // Trigger services with a call in flight
   std::string last_robot_event_;
   ros::WallTime last_robot_state_;
   bool robot_silent_logged_ = false;

@@ -32,8 +32,7 @@ void DisplayWatcher::check() {
       if (!d->isEnabled()) continue;
       // A display adds its StatusList child only once it reports something: none means OK.
       rviz::StatusList* status = nullptr;
-      for (int c = 0; c < d->numChildren() && !status; ++c)
-        status = dynamic_cast<rviz::StatusList*>(d->childAt(c));
+      for (int c = 0; c < d->numChildren() && !status; ++c) status = dynamic_cast<rviz::StatusList*>(d->childAt(c));
       const int level = status ? status->getLevel() : rviz::StatusProperty::Ok;
       ++counts[level];
       const QString name = d->getName();

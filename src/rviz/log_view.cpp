@@ -21,8 +21,7 @@ void LogView::append(LogSeverity severity, const QString& text) {
   QString colour = "black";
   if (severity == LogSeverity::Warn) colour = "#a06000";
   if (severity == LogSeverity::Error) colour = "#c00000";
-  text_->appendHtml(QString("<span style=\"color:%1\">%2 %3</span>")
-                        .arg(colour, stamp, text.toHtmlEscaped()));
+  text_->appendHtml(QString("<span style=\"color:%1\">%2 %3</span>").arg(colour, stamp, text.toHtmlEscaped()));
 }
 
 }  // namespace laam_correction

@@ -39,8 +39,9 @@ QString robotStateText(const laam_correction::RobotState& s) {
       .arg(QString::fromStdString(s.controller_state), QString::fromStdString(s.operation_mode),
            QString::fromStdString(s.execution_state),
            s.program.empty() ? QString() : ", " + QString::fromStdString(s.program),
-           (s.rws_ok && s.egm_ok) ? QString()
-                                  : QString(" (link %1%2)").arg(s.rws_ok ? "" : "RWS down ", s.egm_ok ? "" : "EGM down"));
+           (s.rws_ok && s.egm_ok)
+               ? QString()
+               : QString(" (link %1%2)").arg(s.rws_ok ? "" : "RWS down ", s.egm_ok ? "" : "EGM down"));
 }
 
 bool robotEventIsBad(const QString& e) {
@@ -51,14 +52,22 @@ bool robotEventIsBad(const QString& e) {
 QString goalStateWords(const actionlib::SimpleClientGoalState& state) {
   using S = actionlib::SimpleClientGoalState;
   switch (state.state_) {
-    case S::PENDING: return "waiting for the supervisor";
-    case S::ACTIVE: return "running";
-    case S::RECALLED: return "cancelled before it started";
-    case S::REJECTED: return "refused by the supervisor";
-    case S::PREEMPTED: return "cancelled";
-    case S::ABORTED: return "stopped by the supervisor (failure)";
-    case S::SUCCEEDED: return "finished";
-    case S::LOST: return "lost (the supervisor restarted or forgot the goal)";
+    case S::PENDING:
+      return "waiting for the supervisor";
+    case S::ACTIVE:
+      return "running";
+    case S::RECALLED:
+      return "cancelled before it started";
+    case S::REJECTED:
+      return "refused by the supervisor";
+    case S::PREEMPTED:
+      return "cancelled";
+    case S::ABORTED:
+      return "stopped by the supervisor (failure)";
+    case S::SUCCEEDED:
+      return "finished";
+    case S::LOST:
+      return "lost (the supervisor restarted or forgot the goal)";
   }
   return QString::fromStdString(state.toString());
 }

@@ -11,8 +11,6 @@ inline QString mmText(double metres, int decimals = 2) {
 }
 
 /// A volume in cubic metres as "x.x mm³".
-inline QString mm3Text(double cubic_metres) {
-  return QString::number(cubic_metres * 1e9, 'f', 1) + " mm³";
-}
+inline QString mm3Text(double cubic_metres) { return QString::number(cubic_metres * 1e9, 'f', 1) + " mm³"; }
 
 }  // namespace laam_correction

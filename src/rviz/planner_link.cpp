@@ -91,8 +91,8 @@ void PlannerLink::apply() {
           handleUpdate(answer.response.config);
           Q_EMIT event(LogSeverity::Info, "the planner took the parameters (next plan uses them)");
         } else {
-          Q_EMIT event(LogSeverity::Error, "the planner did not take the parameters: " +
-                                               QString::fromStdString(name) + " did not answer");
+          Q_EMIT event(LogSeverity::Error,
+                       "the planner did not take the parameters: " + QString::fromStdString(name) + " did not answer");
         }
         Q_EMIT stateChanged();
       });

@@ -22,10 +22,7 @@ struct StepDef {
 };
 const std::vector<StepDef>& stepDefs() {
   static const std::vector<StepDef> defs = {
-      {"1 deposit", {"deposit"}},
-      {"2 scan", {"scan"}},
-      {"3 plan", {"plan"}},
-      {"4 correct", {"correct"}},
+      {"1 deposit", {"deposit"}},          {"2 scan", {"scan"}}, {"3 plan", {"plan"}}, {"4 correct", {"correct"}},
       {"5 update", {"measure", "update"}},
   };
   return defs;
@@ -107,8 +104,7 @@ void ProgressView::setProgress(double fraction) {
 }
 
 void ProgressView::showDeltaH(double delta_h, double h, bool correct) {
-  delta_h_->setText(
-      QString("%1 vs h %2 → %3").arg(mmText(delta_h, 3), mmText(h, 3), correct ? "correct" : "within h"));
+  delta_h_->setText(QString("%1 vs h %2 → %3").arg(mmText(delta_h, 3), mmText(h, 3), correct ? "correct" : "within h"));
   delta_h_->setStyleSheet(correct ? "color: #c00000;" : "color: #006000;");
 }
 

@@ -15,30 +15,30 @@ namespace laam_correction {
 
 /// One BuildPart feedback, SI (the message's fields without ROS).
 struct BuildProgress {
-  QString step;               ///< "deposit" | "scan" | "plan" | "correct" | "measure" | "update" | "done"
-  int cycle = 0;              ///< i, 1-based
-  int cycles = 0;             ///< N planned so far
-  int layer = 0;              ///< j within the cycle, 1-based
-  int layers = 0;             ///< n_i
-  double delta_h = 0.0;       ///< m, last measured peak-to-valley (0: not measured yet)
-  double height = 0.0;        ///< m, measured part height (0: not measured yet)
-  double target_height = 0.0; ///< m
-  double volume_error = 0.0;  ///< m^3 so far
-  double progress = 0.0;      ///< 0..1 of the whole build
+  QString step;                ///< "deposit" | "scan" | "plan" | "correct" | "measure" | "update" | "done"
+  int cycle = 0;               ///< i, 1-based
+  int cycles = 0;              ///< N planned so far
+  int layer = 0;               ///< j within the cycle, 1-based
+  int layers = 0;              ///< n_i
+  double delta_h = 0.0;        ///< m, last measured peak-to-valley (0: not measured yet)
+  double height = 0.0;         ///< m, measured part height (0: not measured yet)
+  double target_height = 0.0;  ///< m
+  double volume_error = 0.0;   ///< m^3 so far
+  double progress = 0.0;       ///< 0..1 of the whole build
 };
 
 /// How long the last plan took, per stage (a DefectReport's timing fields), seconds.
 struct PlanTiming {
-  int cycle = 0;                      ///< build cycle the plan was for
-  unsigned points_inside = 0;         ///< scan points inside the cross-section
-  unsigned correction_layers = 0;     ///< K
-  double total = 0.0;                 ///< s, whole plan
-  double filter = 0.0;                ///< s
-  double slice = 0.0;                 ///< s
-  double dbscan = 0.0;                ///< s
-  double hull = 0.0;                  ///< s
-  double region = 0.0;                ///< s
-  double toolpath = 0.0;              ///< s
+  int cycle = 0;                   ///< build cycle the plan was for
+  unsigned points_inside = 0;      ///< scan points inside the cross-section
+  unsigned correction_layers = 0;  ///< K
+  double total = 0.0;              ///< s, whole plan
+  double filter = 0.0;             ///< s
+  double slice = 0.0;              ///< s
+  double dbscan = 0.0;             ///< s
+  double hull = 0.0;               ///< s
+  double region = 0.0;             ///< s
+  double toolpath = 0.0;           ///< s
 };
 
 /// Read-only view of where the build is.

@@ -20,23 +20,26 @@ int main(int argc, char** argv) {
   laam::emu::EmulatorOptions o;
   std::string signals;
   po::options_description desc("abb_controller_emulator options");
-  desc.add_options()
-      ("help,h", "show this help")
-      ("bind", po::value(&o.bind_address)->default_value(o.bind_address), "HTTP bind address (keep loopback in tests)")
-      ("port", po::value(&o.port)->default_value(o.port), "HTTP port for RWS 1.0 (0 = ephemeral, printed on stdout)")
-      ("user", po::value(&o.user)->default_value(o.user), "RWS user name (digest authentication)")
-      ("password", po::value(&o.password)->default_value(o.password), "RWS password")
-      ("egm-host", po::value(&o.egm_host)->default_value(o.egm_host), "EGM destination IPv4 address")
-      ("egm-port", po::value(&o.egm_port)->default_value(o.egm_port), "EGM destination UDP port (0 = no EGM)")
-      ("egm-rate", po::value(&o.egm_rate)->default_value(o.egm_rate), "EGM rate, Hz of controller time (<= 250)")
-      ("time-scale", po::value(&o.time_scale)->default_value(o.time_scale), "controller seconds per real second")
-      ("signals", po::value(&signals), "comma-separated digital outputs (default doLaserOn,doScanTrigger,doPowderOn,doGasOn)")
-      ("motors-off", "start in motors-off state (RWS setctrlstate switches motors on)")
-      ("refuse-upload", "fault: PUT /fileservice answers 403")
-      ("drop-connection-after", po::value(&o.drop_connection_after), "fault: after S s of controller time HTTP and EGM go silent")
-      ("estop-at", po::value(&o.estop_at), "fault: emergency stop at S s of controller time")
-      ("acceleration", po::value(&o.motion.tcp_acceleration)->default_value(o.motion.tcp_acceleration), "TCP path acceleration, m/s^2")
-      ("settle-time", po::value(&o.motion.settle_time)->default_value(o.motion.settle_time), "standstill at fine points, s");
+  desc.add_options()("help,h", "show this help")("bind", po::value(&o.bind_address)->default_value(o.bind_address),
+                                                 "HTTP bind address (keep loopback in tests)")(
+      "port", po::value(&o.port)->default_value(o.port), "HTTP port for RWS 1.0 (0 = ephemeral, printed on stdout)")(
+      "user", po::value(&o.user)->default_value(o.user), "RWS user name (digest authentication)")(
+      "password", po::value(&o.password)->default_value(o.password), "RWS password")(
+      "egm-host", po::value(&o.egm_host)->default_value(o.egm_host), "EGM destination IPv4 address")(
+      "egm-port", po::value(&o.egm_port)->default_value(o.egm_port), "EGM destination UDP port (0 = no EGM)")(
+      "egm-rate", po::value(&o.egm_rate)->default_value(o.egm_rate), "EGM rate, Hz of controller time (<= 250)")(
+      "time-scale", po::value(&o.time_scale)->default_value(o.time_scale), "controller seconds per real second")(
+      "signals", po::value(&signals),
+      "comma-separated digital outputs (default doLaserOn,doScanTrigger,doPowderOn,doGasOn)")(
+      "motors-off", "start in motors-off state (RWS setctrlstate switches motors on)")(
+      "refuse-upload", "fault: PUT /fileservice answers 403")(
+      "drop-connection-after", po::value(&o.drop_connection_after),
+      "fault: after S s of controller time HTTP and EGM go silent")("estop-at", po::value(&o.estop_at),
+                                                                    "fault: emergency stop at S s of controller time")(
+      "acceleration", po::value(&o.motion.tcp_acceleration)->default_value(o.motion.tcp_acceleration),
+      "TCP path acceleration, m/s^2")("settle-time",
+                                      po::value(&o.motion.settle_time)->default_value(o.motion.settle_time),
+                                      "standstill at fine points, s");
   po::variables_map vm;
   try {
     po::store(po::parse_command_line(argc, argv, desc), vm);
@@ -68,8 +71,8 @@ int main(int argc, char** argv) {
   try {
     laam::emu::ControllerEmulator emulator(o);
     const int port = emulator.start();
-    std::cout << "abb_controller_emulator: RWS 1.0 on http://" << o.bind_address << ":" << port
-              << ", EGM to " << o.egm_host << ":" << o.egm_port << ", time scale " << o.time_scale << std::endl;
+    std::cout << "abb_controller_emulator: RWS 1.0 on http://" << o.bind_address << ":" << port << ", EGM to "
+              << o.egm_host << ":" << o.egm_port << ", time scale " << o.time_scale << std::endl;
     while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     emulator.stop();
   } catch (const std::exception& e) {

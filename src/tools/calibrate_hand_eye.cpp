@@ -38,15 +38,16 @@ int main(int argc, char** argv) {
   laam::HandEyeCalibrationParams p;
   double radius = 0.0;
   po::options_description opts("calibrate_hand_eye: sphere-based hand-eye calibration (metres)");
-  opts.add_options()("help,h", "this help")
-      ("input,i", po::value(&input)->required(), "profiles JSON (see the header of this tool)")
-      ("initial", po::value(&initial)->required(), "hand_eye.yaml with the CAD guess (config/hand_eye.yaml)")
-      ("output,o", po::value(&output)->required(), "calibrated hand_eye.yaml to write")
-      ("sphere-radius", po::value(&radius), "m, overrides sphere_radius_m of the input")
-      ("side", po::value(&p.side)->default_value(0), "+1/-1: sphere centre on sensor +y/-y for all profiles; 0: from the guess")
-      ("min-poses", po::value(&p.min_poses)->default_value(p.min_poses), "minimum usable profiles")
-      ("min-rotation-deg", po::value(&p.min_rotation_spread_deg)->default_value(p.min_rotation_spread_deg),
-       "deg, minimum orientation spread of the flange poses");
+  opts.add_options()("help,h", "this help")("input,i", po::value(&input)->required(),
+                                            "profiles JSON (see the header of this tool)")(
+      "initial", po::value(&initial)->required(), "hand_eye.yaml with the CAD guess (config/hand_eye.yaml)")(
+      "output,o", po::value(&output)->required(), "calibrated hand_eye.yaml to write")(
+      "sphere-radius", po::value(&radius), "m, overrides sphere_radius_m of the input")(
+      "side", po::value(&p.side)->default_value(0),
+      "+1/-1: sphere centre on sensor +y/-y for all profiles; 0: from the guess")(
+      "min-poses", po::value(&p.min_poses)->default_value(p.min_poses), "minimum usable profiles")(
+      "min-rotation-deg", po::value(&p.min_rotation_spread_deg)->default_value(p.min_rotation_spread_deg),
+      "deg, minimum orientation spread of the flange poses");
   po::variables_map vm;
   try {
     po::store(po::parse_command_line(argc, argv, opts), vm);
@@ -110,8 +111,8 @@ int main(int argc, char** argv) {
     std::cerr << "calibrate_hand_eye: cannot write " << output << "\n";
     return 1;
   }
-  std::cout << "T_E^S translation (m): " << t.transpose() << "\nrotation (x y z w): " << q.x() << " " << q.y()
-            << " " << q.z() << " " << q.w() << "\nrms " << r.rms * 1e6 << " um over " << r.used.size()
+  std::cout << "T_E^S translation (m): " << t.transpose() << "\nrotation (x y z w): " << q.x() << " " << q.y() << " "
+            << q.z() << " " << q.w() << "\nrms " << r.rms * 1e6 << " um over " << r.used.size()
             << " profiles; written to " << output << "\n";
   return 0;
 }

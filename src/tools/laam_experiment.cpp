@@ -5,10 +5,10 @@
 // Figures (PNG) go to --out-dir: the measured surface per cycle (like Fig. 15) and XZ profiles
 // per cycle (like Fig. 17). The experiment is laam::runExperimentBuild (cell/experiment.hpp),
 // its report report/experiment_report.hpp; this file reads the flags.
+#include <sys/stat.h>
 #include <boost/program_options.hpp>
 #include <cstdio>
 #include <iostream>
-#include <sys/stat.h>
 
 #include "laam_correction/abb/rapid/rapid_print_config.hpp"
 #include "laam_correction/cell/experiment.hpp"
@@ -31,47 +31,65 @@ int main(int argc, char** argv) {
   po::options_description opts(
       "laam_experiment: the paper's block on the twin - open loop, corrected with the paper's planner, and\n"
       "corrected with the build strategy below (docs/experiment.md)\n\nOptions");
-  opts.add_options()("help", "show this help")("out-dir", po::value(&out_dir)->default_value(out_dir), "figures and reports")(
+  opts.add_options()("help", "show this help")("out-dir", po::value(&out_dir)->default_value(out_dir),
+                                               "figures and reports")(
       "seed", po::value(&cfg.seed)->default_value(cfg.seed), "powder-flow seed (same for every build)")(
       "layers", po::value(&cfg.layers)->default_value(cfg.layers), "nominal layers (paper: 32)")(
       "per-cycle", po::value(&cfg.per_cycle)->default_value(cfg.per_cycle), "layers per cycle, H_n / h (paper: 8)")(
       "resolution", po::value(&cfg.resolution)->default_value(cfg.resolution), "twin height-map cell (m)")(
       "scan-pitch", po::value(&cfg.scan_pitch)->default_value(cfg.scan_pitch), "scan point spacing (m)")(
       "scan-noise", po::value(&cfg.scan_noise)->default_value(cfg.scan_noise), "scan noise sigma (m); sensor: 4e-6")(
-      "edge-margin", po::value(&cfg.edge_margin)->default_value(cfg.edge_margin), "planner edge margin for delta h (m), both corrected builds")(
-      "fine-dwell", po::value(&cfg.fine_dwell)->default_value(cfg.fine_dwell), "dwell at fine points (s); <0: twin default")(
-      "strategy-only", po::bool_switch(&quick), "build only the strategy part (quick trials)")(
+      "edge-margin", po::value(&cfg.edge_margin)->default_value(cfg.edge_margin),
+      "planner edge margin for delta h (m), both corrected builds")(
+      "fine-dwell", po::value(&cfg.fine_dwell)->default_value(cfg.fine_dwell),
+      "dwell at fine points (s); <0: twin default")("strategy-only", po::bool_switch(&quick),
+                                                    "build only the strategy part (quick trials)")(
       "open-loop-only", po::bool_switch(&open_only), "build only the open-loop part (calibration)")(
       "motion", po::value(&motion_model)->default_value(motion_model),
-      "robot motion: profile (MotionProfile: fine points, dwell) or rapid (the cell's RAPID program on the emulated controller)")(
-      "laser-switching", po::value(&laser_switching),
-      "--motion rapid: fine_points (SetDO at fine points, the cell's config/bridge.yaml) or trigger (TriggL, flying track ends); overrides --bridge-config")(
+      "robot motion: profile (MotionProfile: fine points, dwell) or rapid (the cell's RAPID program on the emulated "
+      "controller)")("laser-switching", po::value(&laser_switching),
+                     "--motion rapid: fine_points (SetDO at fine points, the cell's config/bridge.yaml) or trigger "
+                     "(TriggL, flying track ends); overrides --bridge-config")(
       "bridge-config", po::value(&bridge_config),
-      "--motion rapid: the RapidBridge parameter file (config/bridge.yaml) to take tool, work object and laser switching from; default: the simulated cell's values")(
-      "controller-acceleration", po::value(&rapid_motion.controller.tcp_acceleration)->default_value(rapid_motion.controller.tcp_acceleration),
-      "--motion rapid: the emulated controller's TCP acceleration (m/s^2; cell.launch passes it to abb_controller_emulator)")(
-      "controller-settle-time", po::value(&rapid_motion.controller.settle_time)->default_value(rapid_motion.controller.settle_time),
+      "--motion rapid: the RapidBridge parameter file (config/bridge.yaml) to take tool, work object and laser "
+      "switching from; default: the simulated cell's values")(
+      "controller-acceleration",
+      po::value(&rapid_motion.controller.tcp_acceleration)->default_value(rapid_motion.controller.tcp_acceleration),
+      "--motion rapid: the emulated controller's TCP acceleration (m/s^2; cell.launch passes it to "
+      "abb_controller_emulator)")(
+      "controller-settle-time",
+      po::value(&rapid_motion.controller.settle_time)->default_value(rapid_motion.controller.settle_time),
       "--motion rapid: the emulated controller's settle time at fine points (s; cell.launch)")(
       "heat-gain", po::value(&dep.heat_gain)->default_value(dep.heat_gain), "twin heat_gain (1/s)")(
-      "heat-time-constant", po::value(&dep.heat_time_constant)->default_value(dep.heat_time_constant), "twin heat_time_constant (s)")(
-      "catchment", po::value(&dep.catchment_efficiency)->default_value(dep.catchment_efficiency), "twin catchment_efficiency")(
+      "heat-time-constant", po::value(&dep.heat_time_constant)->default_value(dep.heat_time_constant),
+      "twin heat_time_constant (s)")("catchment",
+                                     po::value(&dep.catchment_efficiency)->default_value(dep.catchment_efficiency),
+                                     "twin catchment_efficiency")(
       "capture-depth", po::value(&dep.capture_depth)->default_value(dep.capture_depth),
       "twin capture_depth (m): footprint cells this far below the surface under the TCP get nothing; 0 = off")(
       "pool-levelling-time", po::value(&dep.pool_levelling_time)->default_value(dep.pool_levelling_time),
       "twin pool_levelling_time (s): melt-pool flattening time constant; 0 = off");
   po::options_description sopts("Build strategy of the third build (m, s)");
-  sopts.add_options()(
-      "nominal-inset", po::value(&st.nominal_inset)->default_value(st.nominal_inset), "nominal hatch on the section shrunk by this (m)")(
-      "nominal-cross-hatch", po::value(&st.nominal_cross)->default_value(st.nominal_cross), "nominal layers alternate 0 / 90 deg")(
-      "nominal-stride", po::value(&st.nominal_stride)->default_value(st.nominal_stride), "nominal tracks in this many interleaved passes")(
+  sopts.add_options()("nominal-inset", po::value(&st.nominal_inset)->default_value(st.nominal_inset),
+                      "nominal hatch on the section shrunk by this (m)")(
+      "nominal-cross-hatch", po::value(&st.nominal_cross)->default_value(st.nominal_cross),
+      "nominal layers alternate 0 / 90 deg")("nominal-stride",
+                                             po::value(&st.nominal_stride)->default_value(st.nominal_stride),
+                                             "nominal tracks in this many interleaved passes")(
       "stride", po::value(&st.stride)->default_value(st.stride), "correction tracks in this many interleaved passes")(
-      "alternate-hatch", po::value(&st.alternate_hatch)->default_value(st.alternate_hatch), "odd correction layers on the perpendicular hatch")(
-      "end-trim", po::value(&st.end_trim)->default_value(st.end_trim), "correction tracks pulled back this far at both ends (m)")(
-      "region-inset", po::value(&st.region_inset)->default_value(st.region_inset), "correction region kept this far from the walls (m)")(
+      "alternate-hatch", po::value(&st.alternate_hatch)->default_value(st.alternate_hatch),
+      "odd correction layers on the perpendicular hatch")("end-trim",
+                                                          po::value(&st.end_trim)->default_value(st.end_trim),
+                                                          "correction tracks pulled back this far at both ends (m)")(
+      "region-inset", po::value(&st.region_inset)->default_value(st.region_inset),
+      "correction region kept this far from the walls (m)")(
       "min-on-length", po::value(&st.min_on)->default_value(st.min_on), "shortest laser-on correction piece (m)")(
-      "rounds", po::value(&st.rounds)->default_value(st.rounds), "correction rounds per cycle (scan and correct again)")(
-      "final-fill-to-top", po::value(&st.fill_to_top)->default_value(st.fill_to_top), "last cycle: fill to the final height, nearest layer")(
-      "final-peaks-below-top", po::value(&st.peaks_below)->default_value(st.peaks_below), "last cycle: nominal layers keep the peaks below the top");
+      "rounds", po::value(&st.rounds)->default_value(st.rounds),
+      "correction rounds per cycle (scan and correct again)")("final-fill-to-top",
+                                                              po::value(&st.fill_to_top)->default_value(st.fill_to_top),
+                                                              "last cycle: fill to the final height, nearest layer")(
+      "final-peaks-below-top", po::value(&st.peaks_below)->default_value(st.peaks_below),
+      "last cycle: nominal layers keep the peaks below the top");
   opts.add(sopts);
   try {
     po::variables_map vm;
@@ -82,34 +100,42 @@ int main(int argc, char** argv) {
       return 0;
     }
     ::mkdir(out_dir.c_str(), 0755);
-    if (motion_model != "profile" && motion_model != "rapid") throw std::invalid_argument("--motion must be profile or rapid");
+    if (motion_model != "profile" && motion_model != "rapid")
+      throw std::invalid_argument("--motion must be profile or rapid");
     cfg.rapid = motion_model == "rapid";
     if (!bridge_config.empty()) {
       YamlParamSource file(bridge_config);
       readRapidPrintOptions(file, rapid_motion.program, bridge_config);
     }
-    if (laser_switching == "trigger") rapid_motion.program.laser_switching = RapidPrintOptions::LaserSwitching::Trigger;
-    else if (laser_switching == "fine_points") rapid_motion.program.laser_switching = RapidPrintOptions::LaserSwitching::FinePoints;
-    else if (!laser_switching.empty()) throw std::invalid_argument("--laser-switching must be fine_points or trigger");
+    if (laser_switching == "trigger")
+      rapid_motion.program.laser_switching = RapidPrintOptions::LaserSwitching::Trigger;
+    else if (laser_switching == "fine_points")
+      rapid_motion.program.laser_switching = RapidPrintOptions::LaserSwitching::FinePoints;
+    else if (!laser_switching.empty())
+      throw std::invalid_argument("--laser-switching must be fine_points or trigger");
 
     ExperimentResult result;
-    for (const ExperimentBuild b : {ExperimentBuild::OpenLoop, ExperimentBuild::PaperCorrection, ExperimentBuild::Strategy}) {
+    for (const ExperimentBuild b :
+         {ExperimentBuild::OpenLoop, ExperimentBuild::PaperCorrection, ExperimentBuild::Strategy}) {
       if (quick && b != ExperimentBuild::Strategy) continue;
       if (open_only && b != ExperimentBuild::OpenLoop) continue;
       const char* name = experimentBuildName(b);
       BuildObserver obs;
       obs.on_step = [&](BuildStep s, int c, int j, int n) {
-        if (s == BuildStep::Deposit) std::printf("\r%-12s cycle %d  layer %2d/%-2d ", name, c, j, n);
-        else std::printf("\r%-12s cycle %d  %-8s      ", name, c, buildStepName(s));
+        if (s == BuildStep::Deposit)
+          std::printf("\r%-12s cycle %d  layer %2d/%-2d ", name, c, j, n);
+        else
+          std::printf("\r%-12s cycle %d  %-8s      ", name, c, buildStepName(s));
         std::fflush(stdout);
       };
       result.run(b) = runExperimentBuild(cfg, b, obs);
       std::printf("\r%-44s\r", "");
     }
-    result.shown = quick       ? std::vector<ExperimentBuild>{ExperimentBuild::Strategy}
-                   : open_only ? std::vector<ExperimentBuild>{ExperimentBuild::OpenLoop}
-                               : std::vector<ExperimentBuild>{ExperimentBuild::OpenLoop, ExperimentBuild::PaperCorrection,
-                                                              ExperimentBuild::Strategy};
+    result.shown = quick ? std::vector<ExperimentBuild>{ExperimentBuild::Strategy}
+                   : open_only
+                       ? std::vector<ExperimentBuild>{ExperimentBuild::OpenLoop}
+                       : std::vector<ExperimentBuild>{ExperimentBuild::OpenLoop, ExperimentBuild::PaperCorrection,
+                                                      ExperimentBuild::Strategy};
     std::fputs(formatExperimentReport(cfg, result).c_str(), stdout);
     writeFileAtomically(out_dir + "/surfaces_per_cycle.png", encodePng(drawExperimentSurfaces(result, 0.017)));
     writeFileAtomically(out_dir + "/xz_profiles_per_cycle.png", encodePng(drawExperimentProfiles(result, 0.018)));

@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
       "laam_report: the comparison table and figures of builds (CellSupervisor build folders)\n\n"
       "Usage: laam_report --build DIR [--build DIR ...] [--label NAME ...] --out DIR\n\nOptions");
   opts.add_options()("help", "show this help")("build", po::value(&dirs)->composing(),
-                                                "a build folder (repeat for several builds, one column each)")(
+                                               "a build folder (repeat for several builds, one column each)")(
       "label", po::value(&labels)->composing(),
       "column name of the build given at the same position (default: build.json's label)")(
       "out", po::value(&out), "folder for surfaces_per_cycle.png, xz_profiles.png, comparison.md (created)");

@@ -2,17 +2,17 @@
 // cross-section, runs the pipeline of the paper's Fig. 7 and writes a JSON plan (and optionally
 // a PNG drawing). Runs without ROS: `rosrun laam_correction plan_correction --help`.
 #include <boost/program_options.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <cstdio>
 #include <iostream>
+#include <opencv2/imgcodecs.hpp>
 
 #include "laam_correction/io/cloud_io.hpp"
+#include "laam_correction/io/plan_json.hpp"
+#include "laam_correction/io/polygon_io.hpp"
 #include "laam_correction/planner/correction_planner.hpp"
 #include "laam_correction/planner/deposition_region.hpp"
 #include "laam_correction/report/plan_image.hpp"
 #include "laam_correction/report/plan_summary.hpp"
-#include "laam_correction/io/plan_json.hpp"
-#include "laam_correction/io/polygon_io.hpp"
 
 namespace po = boost::program_options;
 
@@ -82,7 +82,9 @@ int main(int argc, char** argv) {
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, opts), vm);
     if (vm.count("help") || argc == 1) {
-      std::cout << opts << "\nExample:\n  plan_correction --scan part.xyz --rect-size 0.03,0.03 --out plan.json --image plan.png\n";
+      std::cout
+          << opts
+          << "\nExample:\n  plan_correction --scan part.xyz --rect-size 0.03,0.03 --out plan.json --image plan.png\n";
       return argc == 1 ? 1 : 0;
     }
     po::notify(vm);
@@ -91,8 +93,10 @@ int main(int argc, char** argv) {
     if (rect_size.empty() == polygon_file.empty())
       throw laam::IoError("give exactly one cross-section: --rect-size or --polygon");
     double unit_scale = 1.0;
-    if (unit == "mm") unit_scale = 1e-3;
-    else if (unit != "m") throw laam::IoError("--unit must be m or mm");
+    if (unit == "mm")
+      unit_scale = 1e-3;
+    else if (unit != "m")
+      throw laam::IoError("--unit must be m or mm");
 
     laam::PolygonWithHoles section;
     if (!polygon_file.empty()) {

@@ -11,8 +11,8 @@
 #include <gtest/gtest.h>
 #include <tf2/LinearMath/Matrix3x3.h>
 #include <tf2/LinearMath/Quaternion.h>
-#include <tf2_ros/buffer.h>
 #include <tf2_msgs/TFMessage.h>
+#include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
 #include <Eigen/Core>
@@ -113,8 +113,8 @@ class Recorder {
 Bridge* g_bridge = nullptr;
 Recorder* g_recorder = nullptr;
 tf2_ros::Buffer* g_tf = nullptr;
-double g_early = 0.0;     // s of controller time: a reported switch at most this early (EGM stamp)
-double g_egm_rate = 50.0; // Hz of controller time
+double g_early = 0.0;      // s of controller time: a reported switch at most this early (EGM stamp)
+double g_egm_rate = 50.0;  // Hz of controller time
 
 double distanceToSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;
@@ -145,8 +145,7 @@ std::vector<Sample> trajectory(const std::string& frame, const std::vector<ros::
       const auto& r = tf.transform.rotation;
       const auto& p = tf.transform.translation;
       const tf2::Matrix3x3 m(tf2::Quaternion(r.x, r.y, r.z, r.w));
-      out.push_back({t, Eigen::Vector3d(p.x, p.y, p.z),
-                     Eigen::Vector3d(m[0][2], m[1][2], m[2][2])});
+      out.push_back({t, Eigen::Vector3d(p.x, p.y, p.z), Eigen::Vector3d(m[0][2], m[1][2], m[2][2])});
     } catch (const tf2::TransformException&) {
       ++missing;
     }
@@ -155,8 +154,7 @@ std::vector<Sample> trajectory(const std::string& frame, const std::vector<ros::
   return out;
 }
 
-laam_correction::ToolSegment segment(double x0, double y0, double x1, double y1, double z, bool on,
-                                     double speed) {
+laam_correction::ToolSegment segment(double x0, double y0, double x1, double y1, double z, bool on, double speed) {
   laam_correction::ToolSegment s;
   s.start.x = x0;
   s.start.y = y0;
@@ -193,9 +191,8 @@ std::vector<Sample> runAndTrace(const laam_correction::ToolPath& path, const std
 // After b the frame is on the next move while the report still says on: that tail is the RWS
 // poll delay (printed; the switch positions themselves are checked to 0.2 mm in
 // test_rapid_bridge_emulator).
-void expectOnLineWhileReportedOn(const std::vector<Sample>& samples, const Window& w,
-                                 const Eigen::Vector3d& a, const Eigen::Vector3d& b, double speed,
-                                 double tol, const std::string& what) {
+void expectOnLineWhileReportedOn(const std::vector<Sample>& samples, const Window& w, const Eigen::Vector3d& a,
+                                 const Eigen::Vector3d& b, double speed, double tol, const std::string& what) {
   const double move_time = (b - a).norm() / speed;
   // The sample nearest b from the switch-on to one move time after the reported switch-off.
   const Sample* end = nullptr;
@@ -221,8 +218,8 @@ void expectOnLineWhileReportedOn(const std::vector<Sample>& samples, const Windo
   }
   EXPECT_GE(static_cast<double>(n), 0.3 * move_time * g_egm_rate) << what << ": too few tf samples while on";
   EXPECT_LT(worst, tol) << what << ": frame off the programmed line while on, by " << worst * 1e3 << " mm";
-  EXPECT_LT(worst_tilt, 0.5 * M_PI / 180.0) << what << ": frame z not pointing down (-z workpiece), "
-                                             << worst_tilt * 180.0 / M_PI << " deg";
+  EXPECT_LT(worst_tilt, 0.5 * M_PI / 180.0)
+      << what << ": frame z not pointing down (-z workpiece), " << worst_tilt * 180.0 / M_PI << " deg";
   const double delay = (w.off - end->stamp).toSec();
   std::printf("%s: reported on %.3f s (move %.3f s), off reported %.3f s after the end (controller time)\n",
               what.c_str(), (w.off - w.on).toSec(), move_time, delay);
@@ -230,8 +227,8 @@ void expectOnLineWhileReportedOn(const std::vector<Sample>& samples, const Windo
 }
 
 // Every point along a-b (0.5 mm apart) lies within tol of the frame's path.
-void expectPassesThrough(const std::vector<Sample>& samples, const Eigen::Vector3d& a,
-                         const Eigen::Vector3d& b, double tol, const std::string& what) {
+void expectPassesThrough(const std::vector<Sample>& samples, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                         double tol, const std::string& what) {
   const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.0005)));
   for (int i = 0; i <= steps; ++i) {
     const Eigen::Vector3d p = a + (b - a) * (static_cast<double>(i) / steps);
@@ -244,9 +241,9 @@ void expectPassesThrough(const std::vector<Sample>& samples, const Eigen::Vector
 
 TEST(BridgeChain, ControllerUpAndToolDataFromConfig) {
   Bridge& b = *g_bridge;
-  ASSERT_TRUE(b.waitFor([&] { return b.state() && b.state()->egm_ok && b.state()->rws_ok &&
-                                     b.state()->controller_state == "motoron"; },
-                        60.0))
+  ASSERT_TRUE(b.waitFor(
+      [&] { return b.state() && b.state()->egm_ok && b.state()->rws_ok && b.state()->controller_state == "motoron"; },
+      60.0))
       << (b.state() ? b.state()->last_event : "no state");
   ros::NodeHandle nh;
   std::vector<double> offset;
@@ -330,8 +327,8 @@ TEST(BridgeChain, CancelDuringTrackEndsWithLaserOff) {
   ASSERT_EQ(state.state_, State::PREEMPTED) << state.toString() << ": " << state.getText();
   ASSERT_TRUE(exec.result());
   EXPECT_TRUE(exec.result()->laser_off_confirmed) << exec.result()->message;
-  EXPECT_NE(exec.result()->message.find("stop requested: program stopped, laser off confirmed"),
-            std::string::npos) << exec.result()->message;
+  EXPECT_NE(exec.result()->message.find("stop requested: program stopped, laser off confirmed"), std::string::npos)
+      << exec.result()->message;
   EXPECT_EQ(exec.result()->message.find("unload failed"), std::string::npos) << exec.result()->message;
   EXPECT_FALSE(b.rws().digitalSignal("doLaserOn"));
   EXPECT_EQ(b.rws().executionState(), "stopped");
@@ -344,7 +341,7 @@ int main(int argc, char** argv) {
   spinner.start();
   ros::NodeHandle pnh("~");
   pnh.param("egm_rate", g_egm_rate, g_egm_rate);  // Hz (controller)
-  g_early = 1.5 / g_egm_rate;  // the state's stamp is the latest EGM time (+ transport jitter)
+  g_early = 1.5 / g_egm_rate;                     // the state's stamp is the latest EGM time (+ transport jitter)
   int result = 1;
   {
     tf2_ros::Buffer buffer(ros::Duration(3600.0));

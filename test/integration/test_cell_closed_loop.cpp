@@ -84,7 +84,8 @@ TEST_F(CellClosedLoop, CorrectionIsPlannedAndExecutedThroughTheBridge) {
   const double dh_open = open["cycles"][0]["delta_h_m"].get<double>();
   EXPECT_FALSE(open["cycles"][0]["corrected"].get<bool>());
   EXPECT_TRUE(fileWith(open_result->output_dir + "/cycle_01", "scan_after_deposition.pcd"));
-  EXPECT_TRUE(fileWith(open_result->output_dir + "/cycle_01", "scan_after_deposition.json"));  // the assembler's sidecar
+  EXPECT_TRUE(
+      fileWith(open_result->output_dir + "/cycle_01", "scan_after_deposition.json"));  // the assembler's sidecar
   EXPECT_TRUE(fileWith(open_result->output_dir + "/cycle_01/rapid", "cycle_1_layer_8"));
   EXPECT_GT(open_result->volume_error, 0.0);
   // The open-loop block is not flat: otherwise this test would prove nothing.
@@ -111,8 +112,8 @@ TEST_F(CellClosedLoop, CorrectionIsPlannedAndExecutedThroughTheBridge) {
     const auto& c = summary["cycles"].back();
     return c["corrected"].get<bool>() ? c["delta_h_after_m"].get<double>() : c["delta_h_m"].get<double>();
   };
-  EXPECT_LT(final_dh(corr), final_dh(open)) << "corrected final delta h " << final_dh(corr) << " m, open loop "
-                                            << final_dh(open) << " m";
+  EXPECT_LT(final_dh(corr), final_dh(open))
+      << "corrected final delta h " << final_dh(corr) << " m, open loop " << final_dh(open) << " m";
   EXPECT_LT(corr_result->volume_error, open_result->volume_error);
   EXPECT_GT(c1["delta_h_after_m"].get<double>(), 0.0);
   {

@@ -3,10 +3,10 @@
 // Needs a ROS master (rostest test/integration/cell_panel.test).
 #include "cell_panel.hpp"
 
-#include <actionlib/server/simple_action_server.h>
-#include <dynamic_reconfigure/Reconfigure.h>
 #include <actionlib/client/simple_action_client.h>
+#include <actionlib/server/simple_action_server.h>
 #include <dynamic_reconfigure/ConfigDescription.h>
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <rviz/config.h>
@@ -207,7 +207,8 @@ TEST(CellPanel, SendsGoalInMetresShowsFeedbackAndCancels) {
   ASSERT_TRUE(waitFor([&] { return child<QLabel>(p, "cycle")->text() == "1 / 2"; }));
   EXPECT_EQ(child<QLabel>(p, "layer")->text(), "8 / 8");
   EXPECT_EQ(child<QProgressBar>(p, "progress")->value(), 500);
-  EXPECT_TRUE(child<QLabel>(p, "delta_h")->text().contains("0.700 mm")) << child<QLabel>(p, "delta_h")->text().toStdString();
+  EXPECT_TRUE(child<QLabel>(p, "delta_h")->text().contains("0.700 mm"))
+      << child<QLabel>(p, "delta_h")->text().toStdString();
   EXPECT_TRUE(child<QLabel>(p, "delta_h")->text().contains("0.500 mm"));
   EXPECT_TRUE(child<QLabel>(p, "height")->text().startsWith("4.00 mm / 8.00 mm"));
   EXPECT_TRUE(child<QLabel>(p, "volume_error")->text().contains("12.5 mm"));
@@ -341,8 +342,8 @@ TEST(CellPanel, TunesPlannerThroughDynamicReconfigure) {
   std::mutex mutex;
   dynamic_reconfigure::Config received;
   bool got = false;
-  auto desc_pub = nh.advertise<dynamic_reconfigure::ConfigDescription>(
-      "/laam/correction_planner/parameter_descriptions", 1, true);
+  auto desc_pub =
+      nh.advertise<dynamic_reconfigure::ConfigDescription>("/laam/correction_planner/parameter_descriptions", 1, true);
   auto update_pub = nh.advertise<dynamic_reconfigure::Config>("/laam/correction_planner/parameter_updates", 1, true);
   desc_pub.publish(description);
   update_pub.publish(current);
@@ -358,7 +359,7 @@ TEST(CellPanel, TunesPlannerThroughDynamicReconfigure) {
 
   ASSERT_TRUE(waitFor([&] { return enabled(p, "param_voxel_size"); })) << logText(p).toStdString();
   auto* voxel = child<QDoubleSpinBox>(p, "param_voxel_size");
-  EXPECT_NEAR(voxel->value(), 2.0, 1e-9);  // 0.002 m shown in mm
+  EXPECT_NEAR(voxel->value(), 2.0, 1e-9);     // 0.002 m shown in mm
   EXPECT_NEAR(voxel->maximum(), 10.0, 1e-9);  // the server's limits, in mm
   EXPECT_NEAR(child<QDoubleSpinBox>(p, "param_dbscan_min_pts")->value(), 12, 1e-9);
   EXPECT_FALSE(enabled(p, "param_zigzag_nl"));  // not declared by this planner

@@ -22,9 +22,9 @@
 #include <limits>
 #include <mutex>
 
-#include "laam_correction/planner/correction_planner.hpp"
 #include "laam_correction/cad/stl_shapes.hpp"
 #include "laam_correction/cad/stl_slicer.hpp"
+#include "laam_correction/planner/correction_planner.hpp"
 #include "laam_correction/twin/synthetic_surface.hpp"
 
 namespace {
@@ -47,18 +47,21 @@ struct Listener {
   std::vector<visualization_msgs::MarkerArrayConstPtr> markers;
   ros::Subscriber a, b, c;
   explicit Listener(ros::NodeHandle& nh) {
-    a = nh.subscribe<laam_correction::ToolPath>("/laam/plan/toolpath", 10, [this](const laam_correction::ToolPathConstPtr& p) {
-      std::lock_guard<std::mutex> l(m);
-      paths.push_back(p);
-    });
-    b = nh.subscribe<laam_correction::DefectReport>("/laam/plan/report", 10, [this](const laam_correction::DefectReportConstPtr& p) {
-      std::lock_guard<std::mutex> l(m);
-      reports.push_back(p);
-    });
-    c = nh.subscribe<visualization_msgs::MarkerArray>("/laam/plan/markers", 10, [this](const visualization_msgs::MarkerArrayConstPtr& p) {
-      std::lock_guard<std::mutex> l(m);
-      markers.push_back(p);
-    });
+    a = nh.subscribe<laam_correction::ToolPath>("/laam/plan/toolpath", 10,
+                                                [this](const laam_correction::ToolPathConstPtr& p) {
+                                                  std::lock_guard<std::mutex> l(m);
+                                                  paths.push_back(p);
+                                                });
+    b = nh.subscribe<laam_correction::DefectReport>("/laam/plan/report", 10,
+                                                    [this](const laam_correction::DefectReportConstPtr& p) {
+                                                      std::lock_guard<std::mutex> l(m);
+                                                      reports.push_back(p);
+                                                    });
+    c = nh.subscribe<visualization_msgs::MarkerArray>("/laam/plan/markers", 10,
+                                                      [this](const visualization_msgs::MarkerArrayConstPtr& p) {
+                                                        std::lock_guard<std::mutex> l(m);
+                                                        markers.push_back(p);
+                                                      });
   }
   std::size_t count(int which) {
     std::lock_guard<std::mutex> l(m);
@@ -249,11 +252,12 @@ TEST_F(PlannerNode, ScanToPlanReconfigureAndBadScans) {
 
   // Bad scans: a report with a warning, no tool path, the nodelet still alive.
   laam::Cloud nan_cloud;
-  for (int i = 0; i < 100; ++i)
-    nan_cloud.push_back(pcl::PointXYZ(std::numeric_limits<float>::quiet_NaN(), 0.f, 0.f));
+  for (int i = 0; i < 100; ++i) nan_cloud.push_back(pcl::PointXYZ(std::numeric_limits<float>::quiet_NaN(), 0.f, 0.f));
   laam::Cloud empty_cloud;
   const std::vector<std::pair<sensor_msgs::PointCloud2Ptr, std::string>> bad{
-      {toMsg(*cloud, "world"), "frame"}, {toMsg(nan_cloud, "workpiece"), "finite"}, {toMsg(empty_cloud, "workpiece"), "empty"}};
+      {toMsg(*cloud, "world"), "frame"},
+      {toMsg(nan_cloud, "workpiece"), "finite"},
+      {toMsg(empty_cloud, "workpiece"), "empty"}};
   for (const auto& b : bad) {
     SCOPED_TRACE(b.second);
     const std::size_t paths_before = listen.count(0), reps = listen.count(1);

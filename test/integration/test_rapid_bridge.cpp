@@ -30,7 +30,7 @@ void expectLaserOffAndStopped(Bridge& b) {
   EXPECT_FALSE(status["laser"].get<bool>());
   EXPECT_FALSE(status["running"].get<bool>());
   EXPECT_GE(status["stops"].get<int>(), 1);
-  EXPECT_TRUE(status["loaded"].empty());  // unloaded afterwards
+  EXPECT_TRUE(status["loaded"].empty());             // unloaded afterwards
   EXPECT_FALSE(b.rws().digitalSignal("doLaserOn"));  // as RWS reports it
 }
 
@@ -118,8 +118,8 @@ TEST(RapidBridge, StopServiceEndsWithLaserOff) {
   std_srvs::Trigger srv;
   ASSERT_TRUE(ros::service::call("/rapid_bridge/stop", srv));
   EXPECT_TRUE(srv.response.success) << srv.response.message;
-  EXPECT_NE(srv.response.message.find("stop requested: program stopped, laser off confirmed"),
-            std::string::npos) << srv.response.message;
+  EXPECT_NE(srv.response.message.find("stop requested: program stopped, laser off confirmed"), std::string::npos)
+      << srv.response.message;
   expectLaserOffAndStopped(b);
 }
 
@@ -171,7 +171,8 @@ TEST(RapidBridge, ActionSquareSucceedsWithResultAndFeedback) {
   ASSERT_FALSE(r->module_names.empty());
   EXPECT_EQ(r->module_names.front(), "LAAM_PRINT");
   ASSERT_EQ(r->module_texts.size(), r->module_names.size());
-  EXPECT_NE(r->module_texts.front().find("MODULE LAAM_PRINT"), std::string::npos) << r->module_texts.front().substr(0, 80);
+  EXPECT_NE(r->module_texts.front().find("MODULE LAAM_PRINT"), std::string::npos)
+      << r->module_texts.front().substr(0, 80);
   EXPECT_GT(r->duration, 0.5);  // the fake runs the program for 0.8 s
   EXPECT_LT(r->duration, 15.0);
   EXPECT_EQ(b.fake()["starts"].get<int>(), starts_before + 1);
@@ -234,8 +235,7 @@ TEST(RapidBridge, ActionCancelMidProgramStopsWithLaserOffConfirmed) {
   EXPECT_FALSE(r->success);
   EXPECT_TRUE(r->laser_off_confirmed);
   EXPECT_EQ(r->program, "LAAM_PRINT");
-  EXPECT_NE(r->message.find("stop requested: program stopped, laser off confirmed"), std::string::npos)
-      << r->message;
+  EXPECT_NE(r->message.find("stop requested: program stopped, laser off confirmed"), std::string::npos) << r->message;
   expectLaserOffAndStopped(b);
   bool stopping = false;
   for (const auto& f : exec.feedback()) stopping = stopping || f.state == "stopping";

@@ -8,8 +8,8 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "laam_correction/emulator/controller_emulator.hpp"
 #include "bridge_test_client.hpp"
+#include "laam_correction/emulator/controller_emulator.hpp"
 
 using laam_test::Bridge;
 
@@ -62,9 +62,9 @@ TEST(RapidBridgeEmulator, SquareLaserOnExactlyAlongTracksAndJointStatesFollow) {
   b.recordJoints(true);
   b.clearEvents();
   b.send(path);
-  ASSERT_TRUE(b.waitFor([&] { return b.sawEvent("finished") || b.sawEvent("not started") ||
-                                     b.sawEvent("stopped by the controller"); },
-                        150.0))
+  ASSERT_TRUE(b.waitFor(
+      [&] { return b.sawEvent("finished") || b.sawEvent("not started") || b.sawEvent("stopped by the controller"); },
+      150.0))
       << b.lastEvent();
   ASSERT_TRUE(b.sawEvent("program LAAM_PRINT finished, laser off confirmed")) << b.lastEvent();
   b.recordJoints(false);

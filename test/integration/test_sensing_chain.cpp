@@ -9,15 +9,15 @@
 #include <laam_correction/RobotState.h>
 #include <nodelet/loader.h>
 #include <ros/network.h>
-#include <ros/xmlrpc_manager.h>
-#include <xmlrpcpp/XmlRpcClient.h>
 #include <ros/ros.h>
+#include <ros/xmlrpc_manager.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include <xmlrpcpp/XmlRpcClient.h>
 
 #include <Eigen/Geometry>
 #include <fstream>
@@ -73,10 +73,22 @@ std::map<std::uint32_t, const void*> g_seen_a, g_seen_b;
 laam_correction::HeightMap::ConstPtr g_map;
 sensor_msgs::PointCloud2::ConstPtr g_cloud;
 
-void probeA(const sensor_msgs::PointCloud2::ConstPtr& m) { std::lock_guard<std::mutex> l(g_mutex); g_seen_a[m->header.seq] = m.get(); }
-void probeB(const sensor_msgs::PointCloud2::ConstPtr& m) { std::lock_guard<std::mutex> l(g_mutex); g_seen_b[m->header.seq] = m.get(); }
-void onMap(const laam_correction::HeightMap::ConstPtr& m) { std::lock_guard<std::mutex> l(g_mutex); g_map = m; }
-void onCloud(const sensor_msgs::PointCloud2::ConstPtr& m) { std::lock_guard<std::mutex> l(g_mutex); g_cloud = m; }
+void probeA(const sensor_msgs::PointCloud2::ConstPtr& m) {
+  std::lock_guard<std::mutex> l(g_mutex);
+  g_seen_a[m->header.seq] = m.get();
+}
+void probeB(const sensor_msgs::PointCloud2::ConstPtr& m) {
+  std::lock_guard<std::mutex> l(g_mutex);
+  g_seen_b[m->header.seq] = m.get();
+}
+void onMap(const laam_correction::HeightMap::ConstPtr& m) {
+  std::lock_guard<std::mutex> l(g_mutex);
+  g_map = m;
+}
+void onCloud(const sensor_msgs::PointCloud2::ConstPtr& m) {
+  std::lock_guard<std::mutex> l(g_mutex);
+  g_cloud = m;
+}
 
 }  // namespace
 
@@ -147,8 +159,8 @@ TEST(SensingChain, DepositSweepAssemble) {
     p->header.frame_id = "scancontrol";
     p->header.seq = 1000000 + k;
     sensor_msgs::PointCloud2Modifier mod(*p);
-    mod.setPointCloud2Fields(4, "x", 1, sensor_msgs::PointField::FLOAT32, "y", 1, sensor_msgs::PointField::FLOAT32, "z", 1,
-                             sensor_msgs::PointField::FLOAT32, "intensity", 1, sensor_msgs::PointField::FLOAT32);
+    mod.setPointCloud2Fields(4, "x", 1, sensor_msgs::PointField::FLOAT32, "y", 1, sensor_msgs::PointField::FLOAT32, "z",
+                             1, sensor_msgs::PointField::FLOAT32, "intensity", 1, sensor_msgs::PointField::FLOAT32);
     mod.resize(640);
     inject.publish(sensor_msgs::PointCloud2ConstPtr(p));
   }
@@ -188,7 +200,7 @@ TEST(SensingChain, DepositSweepAssemble) {
   }
   ASSERT_GT(n, 1000u);
   EXPECT_LE(std::sqrt(ss / n), 10e-6);
-  EXPECT_LE(mx, 60e-6);  // 4 um noise, 2 um digit; steep track flanks sampled between cells
+  EXPECT_LE(mx, 60e-6);     // 4 um noise, 2 um digit; steep track flanks sampled between cells
   EXPECT_GT(zmax, 0.2e-3);  // the deposited track is in the scan
 
   // 5a. In-process: this node's own bus info (XML-RPC getBusInfo) lists how every connection on

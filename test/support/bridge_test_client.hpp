@@ -51,8 +51,7 @@ class ExecuteClient {
   // Waits (wall clock) until the goal is done; returns its final state.
   actionlib::SimpleClientGoalState waitDone(double seconds) {
     const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
-    while (ros::ok() && ros::WallTime::now() < end && !client_.getState().isDone())
-      ros::WallDuration(0.01).sleep();
+    while (ros::ok() && ros::WallTime::now() < end && !client_.getState().isDone()) ros::WallDuration(0.01).sleep();
     return client_.getState();
   }
   laam_correction::ExecuteProgramResultConstPtr result() { return client_.getResult(); }

@@ -55,8 +55,9 @@ class FakeAbbController {
   // Requests arriving in the next `seconds` get no reply before the client's timeout.
   void blackHole(double seconds) {
     std::lock_guard<std::mutex> lock(mutex_);
-    black_hole_until_ = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                               std::chrono::duration<double>(seconds));
+    black_hole_until_ =
+        std::chrono::steady_clock::now() +
+        std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds));
   }
 
   // The next started program ends after its run time with an error in the event log (msgtype 3,
@@ -160,8 +161,7 @@ class FakeAbbController {
     } else if (path == "/rw/rapid/execution") {
       if (req.method == "GET") {
         res.status = 200;
-        res.set_content(state("rap-execution", "ctrlexecstate", running_ ? "running" : "stopped"),
-                        "application/json");
+        res.set_content(state("rap-execution", "ctrlexecstate", running_ ? "running" : "stopped"), "application/json");
       } else if (action == "resetpp") {
         res.status = mastership_ ? 204 : 403;
       } else if (action == "start") {
@@ -175,9 +175,8 @@ class FakeAbbController {
         failing_title_ = fail_title_;
         fail_title_.clear();
         signals_["doLaserOn"] = true;
-        run_until_ = std::chrono::steady_clock::now() +
-                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                         std::chrono::duration<double>(run_time_));
+        run_until_ = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                            std::chrono::duration<double>(run_time_));
       } else if (action == "stop") {
         ++stops_;
         running_ = false;  // a stop leaves the outputs as they are, as on a real controller
@@ -227,9 +226,8 @@ class FakeAbbController {
       updateExecution();
       std::string json = std::string("{\"laser\":") + (signals_["doLaserOn"] ? "true" : "false") +
                          ",\"scan\":" + (signals_["doScanTrigger"] ? "true" : "false") +
-                         ",\"running\":" + (running_ ? "true" : "false") +
-                         ",\"starts\":" + std::to_string(starts_) + ",\"stops\":" + std::to_string(stops_) +
-                         ",\"loaded\":[";
+                         ",\"running\":" + (running_ ? "true" : "false") + ",\"starts\":" + std::to_string(starts_) +
+                         ",\"stops\":" + std::to_string(stops_) + ",\"loaded\":[";
       bool first = true;
       for (const auto& m : loaded_) json += (first ? "\"" : ",\"") + m + "\"", first = false;
       json += "],\"files\":[";

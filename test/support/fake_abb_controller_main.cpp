@@ -19,8 +19,8 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, onSignal);
   laam_test::FakeAbbController controller(argc > 3 ? std::stod(argv[3]) : 1.0, std::stoi(argv[1]));
   controller.startEgm(std::stoi(argv[2]));
-  std::cout << "fake_abb_controller: RWS 127.0.0.1:" << controller.rwsPort() << ", EGM to 127.0.0.1:"
-            << argv[2] << std::endl;
+  std::cout << "fake_abb_controller: RWS 127.0.0.1:" << controller.rwsPort() << ", EGM to 127.0.0.1:" << argv[2]
+            << std::endl;
   while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   return 0;
 }

@@ -34,8 +34,7 @@ class FakeRwsServer {
   using Handler = std::function<void(const httplib::Request&, httplib::Response&)>;
 
   // port 0: an ephemeral port (see port()).
-  explicit FakeRwsServer(std::string user = "Default User", std::string password = "robotics",
-                         int port = 0)
+  explicit FakeRwsServer(std::string user = "Default User", std::string password = "robotics", int port = 0)
       : user_(std::move(user)), password_(std::move(password)) {
     auto route = [this](const httplib::Request& req, httplib::Response& res) { serve(req, res); };
     server_.Get(".*", route);

@@ -19,19 +19,19 @@ namespace laam {
 
 /// One EgmRobot message in SI units (radians, metres) with the controller clock.
 struct EgmState {
-  std::uint32_t seqno = 0;      // header.seqno (wraps)
-  std::uint32_t tm = 0;         // header.tm, ms (controller send time stamp)
-  bool has_clock = false;       // feedBack.time present
-  std::uint64_t clock_sec = 0;  // controller clock, s since 1970 ...
-  std::uint32_t clock_usec = 0; // ... plus microseconds
+  std::uint32_t seqno = 0;              // header.seqno (wraps)
+  std::uint32_t tm = 0;                 // header.tm, ms (controller send time stamp)
+  bool has_clock = false;               // feedBack.time present
+  std::uint64_t clock_sec = 0;          // controller clock, s since 1970 ...
+  std::uint32_t clock_usec = 0;         // ... plus microseconds
   std::vector<double> joints;           // rad, robot axes 1..6 (feedBack.joints)
   std::vector<double> external_joints;  // rad, feedBack.externalJoints (rotational axes)
   bool has_pose = false;
-  double position[3] = {0, 0, 0};       // m, feedBack.cartesian.pos
-  double orientation[4] = {1, 0, 0, 0}; // feedBack.cartesian.orient u0..u3 (w, x, y, z)
-  bool motors_on = false;               // motorState == MOTORS_ON
-  bool rapid_running = false;           // rapidExecState == RAPID_RUNNING
-  std::vector<double> test_signals;     // testSignals.signals (the emulator: its digital outputs)
+  double position[3] = {0, 0, 0};        // m, feedBack.cartesian.pos
+  double orientation[4] = {1, 0, 0, 0};  // feedBack.cartesian.orient u0..u3 (w, x, y, z)
+  bool motors_on = false;                // motorState == MOTORS_ON
+  bool rapid_running = false;            // rapidExecState == RAPID_RUNNING
+  std::vector<double> test_signals;      // testSignals.signals (the emulator: its digital outputs)
   /// Controller clock, s.
   double controllerTime() const { return double(clock_sec) + 1e-6 * double(clock_usec); }  // s
 };

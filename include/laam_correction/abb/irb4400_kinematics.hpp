@@ -58,8 +58,7 @@ Irb4400IkResult irb4400Inverse(const Eigen::Isometry3d& tool0, const Irb4400Join
 
 /// True if every joint is inside its limits (with `tolerance` rad); else `why` names the
 /// first offending joint.
-bool irb4400WithinLimits(const Irb4400Joints& q, std::string* why = nullptr,
-                         double tolerance = 1e-9);
+bool irb4400WithinLimits(const Irb4400Joints& q, std::string* why = nullptr, double tolerance = 1e-9);
 
 /// Pose of ABB's RAPID tool0 frame (z = flange normal) in the URDF tool0 frame
 /// (x = flange normal): a rotation of +90 deg about y, no translation.

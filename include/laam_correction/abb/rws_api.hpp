@@ -16,8 +16,7 @@ namespace laam {
 class RwsError : public std::runtime_error {
  public:
   /// The message reads "RWS <method> <resource> failed: HTTP <status> (<detail>)".
-  RwsError(const std::string& method, const std::string& resource, long http_status,
-           const std::string& detail);
+  RwsError(const std::string& method, const std::string& resource, long http_status, const std::string& detail);
   /// The HTTP status; 0: no HTTP reply (connection fault).
   long httpStatus() const { return http_status_; }
   /// The controller's error text or the transport's error.

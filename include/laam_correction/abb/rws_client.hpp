@@ -38,13 +38,13 @@ namespace laam {
 /// Where and as whom RwsClient talks to the controller.
 struct RwsOptions {
   std::string host = "127.0.0.1";
-  int port = 80;                        // RWS 1.0 on the IRC5 service / WAN port
+  int port = 80;  // RWS 1.0 on the IRC5 service / WAN port
   std::string user = "Default User";
   std::string password = "robotics";
-  std::string task = "T_ROB1";          // RAPID motion task for loadmod / unloadmod
+  std::string task = "T_ROB1";              // RAPID motion task for loadmod / unloadmod
   std::string mastership_domain = "rapid";  // "rapid" | "cfg" | "motion"; "" = all domains
-  double connect_timeout = 2.0;         // s, TCP connect
-  double request_timeout = 5.0;         // s, whole request (upload included)
+  double connect_timeout = 2.0;             // s, TCP connect
+  double request_timeout = 5.0;             // s, whole request (upload included)
 };
 
 /// One raw exchange (for callers that need a resource this class has no method for).
@@ -107,14 +107,12 @@ class RwsClient : public RwsApi {
   void logout();
 
   /// Sends one request; throws RwsError unless the status is one of `accepted`.
-  RwsResponse request(const std::string& method, const std::string& resource,
-                      const std::string& form_body = {},
+  RwsResponse request(const std::string& method, const std::string& resource, const std::string& form_body = {},
                       const std::vector<long>& accepted = {200});
 
   /// Value of field `name` in an RWS reply: JSON `_embedded._state[index].<name>` or XHTML
   /// `<span class="<name>">value</span>` (the index-th occurrence). Empty if absent.
-  static std::string replyField(const std::string& body, const std::string& name,
-                                std::size_t index = 0);
+  static std::string replyField(const std::string& body, const std::string& name, std::size_t index = 0);
   /// The controller's error text in a reply body (JSON status.msg or XHTML class="msg"),
   /// or the body itself, trimmed and shortened, if it has neither.
   static std::string errorText(const std::string& body);
@@ -122,14 +120,14 @@ class RwsClient : public RwsApi {
  private:
   std::string readField(const std::string& resource, const std::string& field);
   void configure();  // options on the curl handle
-  RwsResponse perform(const std::string& method, const std::string& resource,
-                      const std::string& form_body, const std::vector<long>& accepted);
+  RwsResponse perform(const std::string& method, const std::string& resource, const std::string& form_body,
+                      const std::vector<long>& accepted);
 
   RwsOptions options_;
   std::mutex mutex_;
   void mastership(const std::string& action);
   bool mastership_all_domains_ = false;  // set after a 404 on the domain path
-  void* curl_ = nullptr;  // CURL*, kept for connection and session (cookie) reuse
+  void* curl_ = nullptr;                 // CURL*, kept for connection and session (cookie) reuse
 };
 
 }  // namespace laam

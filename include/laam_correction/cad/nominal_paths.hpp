@@ -16,8 +16,8 @@
 
 #include <vector>
 
-#include "laam_correction/geometry/geometry_types.hpp"
 #include "laam_correction/cad/stl_slicer.hpp"
+#include "laam_correction/geometry/geometry_types.hpp"
 #include "laam_correction/planner/toolpath.hpp"
 #include "laam_correction/planner/zigzag.hpp"
 
@@ -25,18 +25,18 @@ namespace laam {
 
 /// How the nominal layers are hatched and printed (Table 1 values by default).
 struct NominalPathParams {
-  ZigzagParams zigzag;               // dx: hatch interval, m (Table 1: 1 mm); dy (m) sets the slope; nl
-  double layer_height = 0.0005;      // m, h (Table 1: 0.5 mm)
-  double print_speed = 0.02;         // m/s, laser-on (Table 1: 20 mm/s)
-  double travel_speed = 0.05;        // m/s, laser-off
-  double min_on_length = 0.0;        // m, shorter laser-on pieces are travelled with the laser off
+  ZigzagParams zigzag;           // dx: hatch interval, m (Table 1: 1 mm); dy (m) sets the slope; nl
+  double layer_height = 0.0005;  // m, h (Table 1: 0.5 mm)
+  double print_speed = 0.02;     // m/s, laser-on (Table 1: 20 mm/s)
+  double travel_speed = 0.05;    // m/s, laser-off
+  double min_on_length = 0.0;    // m, shorter laser-on pieces are travelled with the laser off
   std::vector<double> hatch_angles_rad = {0.0, 1.5707963267948966};  // rad, cycled over layers
-  double edge_inset = 0.0;           // m: hatch the section shrunk by this (beam compensation: the
-                                     // melt pool spreads past a track's centre line, so tracks that
-                                     // end on or run along the wall put material beside the part);
-                                     // 0 = tracks up to the theoretical boundary (the paper)
-  int track_stride = 1;              // 1 (paper): lines in order; s > 1: s interleaved passes
-                                     // (PlannerParams::track_stride): no heat build-up at turnarounds
+  double edge_inset = 0.0;  // m: hatch the section shrunk by this (beam compensation: the
+                            // melt pool spreads past a track's centre line, so tracks that
+                            // end on or run along the wall put material beside the part);
+                            // 0 = tracks up to the theoretical boundary (the paper)
+  int track_stride = 1;     // 1 (paper): lines in order; s > 1: s interleaved passes
+                            // (PlannerParams::track_stride): no heat build-up at turnarounds
 };
 
 /// One layer's path on the section (outer rings CCW, holes CW, as PartMesh::slice returns) at

@@ -2,8 +2,8 @@
 // error of a build (paper Sec. 4.2) on parts whose cross-section changes with height.
 #pragma once
 
-#include "laam_correction/twin/deposition_twin.hpp"
 #include "laam_correction/cad/stl_slicer.hpp"
+#include "laam_correction/twin/deposition_twin.hpp"
 
 namespace laam {
 

@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "laam_correction/geometry/geometry_types.hpp"
 #include "laam_correction/cad/stl_slicer.hpp"
+#include "laam_correction/geometry/geometry_types.hpp"
 
 namespace laam {
 
@@ -26,8 +26,8 @@ TriangleSoup holedBlockMesh(double sx, double sy, double sz, double hx, double h
 TriangleSoup lBlockMesh(double sx, double sy, double sz, double cx, double cy);
 /// Two stacked extrusions: a base lower_section from 0 to z_step and upper_section from z_step to
 /// z_top (upper_section inside lower_section): the section changes abruptly at z_step.
-TriangleSoup steppedMesh(const PolygonWithHoles& lower_section, const PolygonWithHoles& upper_section,
-                         double z_step, double z_top);
+TriangleSoup steppedMesh(const PolygonWithHoles& lower_section, const PolygonWithHoles& upper_section, double z_step,
+                         double z_top);
 
 /// The L footprint used by lBlockMesh (CCW).
 PolygonWithHoles lSection(double sx, double sy, double cx, double cy);

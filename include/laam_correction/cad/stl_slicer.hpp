@@ -31,7 +31,7 @@ class StlError : public std::runtime_error {
 
 /// Triangles as indices into points (an STL file read as-is has 3 unique points per triangle).
 struct TriangleSoup {
-  std::vector<Point3> points;                          // m
+  std::vector<Point3> points;                         // m
   std::vector<std::array<std::size_t, 3>> triangles;  // counter-clockwise seen from outside
 };
 

@@ -18,8 +18,7 @@ struct CycleUpdate {
 
 /// n_{i+1} after cycle i (1-based) from H_n, the measured H_a,i, h and H_total (m).
 /// Throws std::invalid_argument for non-positive h or H_n.
-CycleUpdate nextCycle(int cycle, double cycle_height, double actual_height, double layer_height,
-                      double total_height);
+CycleUpdate nextCycle(int cycle, double cycle_height, double actual_height, double layer_height, double total_height);
 
 /// As nextCycle, but a part that is already above the next cycle's target (n_{i+1} would be 0
 /// while the part is still more than h/2 below its height) aims at the first later cycle target

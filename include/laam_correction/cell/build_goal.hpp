@@ -19,22 +19,22 @@ namespace laam {
 
 /// A build request as the BuildPart goal states it; zeros take the cell's defaults.
 struct BuildGoal {
-  std::string part_file;       ///< STL (empty: the default block)
-  double layer_height = 0.0;   ///< m, h (0: 0.0005, Table 1)
-  double cycle_height = 0.0;   ///< m, H_n (0: 8 h)
-  double total_height = 0.0;   ///< m (0: the part's height)
-  bool correction = true;      ///< false: the open-loop baseline
-  unsigned seed = 0;           ///< the twin's powder-flow seed (recorded)
+  std::string part_file;      ///< STL (empty: the default block)
+  double layer_height = 0.0;  ///< m, h (0: 0.0005, Table 1)
+  double cycle_height = 0.0;  ///< m, H_n (0: 8 h)
+  double total_height = 0.0;  ///< m (0: the part's height)
+  bool correction = true;     ///< false: the open-loop baseline
+  unsigned seed = 0;          ///< the twin's powder-flow seed (recorded)
 };
 
 /// The cell's fixed settings every goal is completed with (CellSupervisor parameters).
 struct CellBuildConfig {
-  double part_unit_scale = 0.001;                            ///< m per STL unit of goal part files
+  double part_unit_scale = 0.001;                              ///< m per STL unit of goal part files
   std::vector<double> default_part_size{0.030, 0.030, 0.016};  ///< m, the block built for an empty part_file
-  NominalPathParams nominal;                                 ///< nominal hatch (Table 1)
-  PlannerParams planner;                                     ///< what H_a after a correction is measured with
-  bool measure_after_correction = true;                      ///< scan again after a correction
-  int max_cycles = 100;                                      ///< runBuild's limit
+  NominalPathParams nominal;                                   ///< nominal hatch (Table 1)
+  PlannerParams planner;                                       ///< what H_a after a correction is measured with
+  bool measure_after_correction = true;                        ///< scan again after a correction
+  int max_cycles = 100;                                        ///< runBuild's limit
 };
 
 /// Throws std::invalid_argument unless default_part_size is [sx, sy, sz] > 0 m (the nodelet's text).
@@ -51,12 +51,12 @@ struct PlannerStrategy {
 /// The build strategy, read at every goal (docs/cell.md, "Build strategy"); defaults: the paper's method.
 struct BuildStrategy {
   std::vector<double> hatch_angles_rad = NominalPathParams().hatch_angles_rad;  ///< rad, per layer, cycled
-  double nominal_edge_inset = 0.0;            ///< m, nominal hatch on the section shrunk by this
-  int nominal_track_stride = 1;               ///< nominal lines in this many interleaved passes
-  int correction_rounds = 1;                  ///< plan-correct-measure rounds per cycle
-  bool final_fill_to_top = false;             ///< last cycle: correction planes end at the final height
-  bool final_peaks_below_top = false;         ///< last cycle: nominal layers keep the peaks below the top
-  PlannerStrategy planner;                    ///< recorded, not applied (the planner applies its own)
+  double nominal_edge_inset = 0.0;     ///< m, nominal hatch on the section shrunk by this
+  int nominal_track_stride = 1;        ///< nominal lines in this many interleaved passes
+  int correction_rounds = 1;           ///< plan-correct-measure rounds per cycle
+  bool final_fill_to_top = false;      ///< last cycle: correction planes end at the final height
+  bool final_peaks_below_top = false;  ///< last cycle: nominal layers keep the peaks below the top
+  PlannerStrategy planner;             ///< recorded, not applied (the planner applies its own)
 };
 
 /// Why a goal is refused; what() is the action's abort text.
@@ -67,11 +67,11 @@ class BuildGoalError : public std::runtime_error {
 
 /// A goal made ready to run: the part, the runner's spec and what build.json records.
 struct PreparedBuild {
-  TriangleSoup soup;                  ///< the part in metres (the build folder's part.stl)
-  std::shared_ptr<PartMesh> part;     ///< the same, sliceable (spec.section_at holds it too)
-  BuildSpec spec;                     ///< for runBuild
-  BuildInfo info;                     ///< for BuildRecord (label, goal, strategy)
-  nlohmann::json section;             ///< summary.json's "section": the part's x-y box (centre_m, size_m)
+  TriangleSoup soup;               ///< the part in metres (the build folder's part.stl)
+  std::shared_ptr<PartMesh> part;  ///< the same, sliceable (spec.section_at holds it too)
+  BuildSpec spec;                  ///< for runBuild
+  BuildInfo info;                  ///< for BuildRecord (label, goal, strategy)
+  nlohmann::json section;          ///< summary.json's "section": the part's x-y box (centre_m, size_m)
 };
 
 /// Completes and checks the goal in the order the action reports: heights, the part (read, at

@@ -54,9 +54,9 @@ class BuildProgress {
   double h_, hn_, total_;
   bool correction_;
   int total_layers_;
-  int layers_before_ = 0;    // nominal layers of the finished cycles
-  int cycle_layers_ = 0;     // n_i of the running cycle
-  double height_ = 0.0;      // m, the runner's height: measured (closed loop) or nominal (open loop)
+  int layers_before_ = 0;  // nominal layers of the finished cycles
+  int cycle_layers_ = 0;   // n_i of the running cycle
+  double height_ = 0.0;    // m, the runner's height: measured (closed loop) or nominal (open loop)
   double nominal_top_ = 0.0;
   BuildFeedback fb_;
   std::vector<CycleRecord> cycles_;

@@ -18,13 +18,13 @@ namespace laam {
 
 /// What build.json records about a build: the goal and the strategy used.
 struct BuildInfo {
-  std::string label = "build";    ///< folder suffix, [A-Za-z0-9_-] (others become '_')
-  std::string part_file;          ///< the goal's part file (empty: the default block)
-  double layer_height = 0.0;      ///< m
-  double cycle_height = 0.0;      ///< m
-  double total_height = 0.0;      ///< m
-  bool correction = true;         ///< false: the open-loop baseline
-  unsigned seed = 0;              ///< the twin's powder-flow seed
+  std::string label = "build";                         ///< folder suffix, [A-Za-z0-9_-] (others become '_')
+  std::string part_file;                               ///< the goal's part file (empty: the default block)
+  double layer_height = 0.0;                           ///< m
+  double cycle_height = 0.0;                           ///< m
+  double total_height = 0.0;                           ///< m
+  bool correction = true;                              ///< false: the open-loop baseline
+  unsigned seed = 0;                                   ///< the twin's powder-flow seed
   nlohmann::json strategy = nlohmann::json::object();  ///< build strategy parameters (build.json)
 };
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "laam_correction/planner/correction_planner.hpp"
 #include "laam_correction/cad/nominal_paths.hpp"
+#include "laam_correction/planner/correction_planner.hpp"
 
 namespace laam {
 
@@ -40,52 +40,52 @@ class CellBackend {
 struct BuildSpec {
   // Theoretical cross-section at height z (m): the CAD part sliced there.
   std::function<std::vector<PolygonWithHoles>(double z)> section_at;
-  double layer_height = 0.0005;   // m, h (Table 1)
-  double cycle_height = 0.004;    // m, H_n (paper: 8 layers)
-  double total_height = 0.016;    // m (paper: 16 mm block)
-  bool correction = true;         // false: the open-loop baseline, n_i fixed at H_n / h
+  double layer_height = 0.0005;          // m, h (Table 1)
+  double cycle_height = 0.004;           // m, H_n (paper: 8 layers)
+  double total_height = 0.016;           // m (paper: 16 mm block)
+  bool correction = true;                // false: the open-loop baseline, n_i fixed at H_n / h
   bool measure_after_correction = true;  // scan again after correcting to measure H_a,i
-  PlannerParams planner;          // correction planner (paper's defaults)
-  int correction_rounds = 1;      // plan and correct at most this often per cycle: after a
-                                  // correction the part is scanned again (measure_after_correction)
-                                  // and corrected again while the planner still asks for it
-  bool final_fill_to_top = false; // last cycle: the correction planes end at the part's final
-                                  // height and round to the nearest layer (PlannerParams::anchor_top,
-                                  // fill_to_nearest) instead of filling to the highest bump
-  bool final_peaks_below_top = false;  // last cycle: deposit only as many nominal layers as keep
-                                  // the highest point (growing at the rate measured in the cycle
-                                  // before) at or below the final height; correction fills the rest
-                                  // (bumps above the top cannot be removed by deposition)
-  NominalPathParams nominal;      // nominal hatch (Table 1)
+  PlannerParams planner;                 // correction planner (paper's defaults)
+  int correction_rounds = 1;             // plan and correct at most this often per cycle: after a
+                                         // correction the part is scanned again (measure_after_correction)
+                                         // and corrected again while the planner still asks for it
+  bool final_fill_to_top = false;        // last cycle: the correction planes end at the part's final
+                                         // height and round to the nearest layer (PlannerParams::anchor_top,
+                                         // fill_to_nearest) instead of filling to the highest bump
+  bool final_peaks_below_top = false;    // last cycle: deposit only as many nominal layers as keep
+                                         // the highest point (growing at the rate measured in the cycle
+                                         // before) at or below the final height; correction fills the rest
+                                         // (bumps above the top cannot be removed by deposition)
+  NominalPathParams nominal;             // nominal hatch (Table 1)
   int max_cycles = 100;
 };
 
 /// What happened in one build cycle (report.json, summary.json).
 struct CycleRecord {
-  int cycle = 0;                  // i, 1-based
-  int nominal_layers = 0;         // n_i deposited
-  double height_before = 0.0;     // m, mean measured height before correction
-  double delta_h = 0.0;           // m, peak-to-valley before correction
+  int cycle = 0;               // i, 1-based
+  int nominal_layers = 0;      // n_i deposited
+  double height_before = 0.0;  // m, mean measured height before correction
+  double delta_h = 0.0;        // m, peak-to-valley before correction
   bool corrected = false;
-  int correction_layers = 0;      // K
-  double plan_time = 0.0;         // s, planner wall time (steps 1-9)
+  int correction_layers = 0;         // K
+  double plan_time = 0.0;            // s, planner wall time (steps 1-9)
   double plan_time_per_layer = 0.0;  // s, steps 2-8 per correction layer
-  double height_after = 0.0;      // m, H_a,i (mean measured height inside the section)
-  double delta_h_after = 0.0;     // m, peak-to-valley after correction (when measured)
-  double peak_before = 0.0;       // m, highest point before correction
-  double peak_after = 0.0;        // m, highest point after correction (when measured)
-  int correction_rounds = 0;      // plan-correct-measure rounds run in this cycle
-  double height_error = 0.0;      // m, Delta H_i = i H_n - H_a,i
-  int next_layers = 0;            // n_{i+1}
-  CorrectionPlan plan;            // the plan made on this cycle's scan
+  double height_after = 0.0;         // m, H_a,i (mean measured height inside the section)
+  double delta_h_after = 0.0;        // m, peak-to-valley after correction (when measured)
+  double peak_before = 0.0;          // m, highest point before correction
+  double peak_after = 0.0;           // m, highest point after correction (when measured)
+  int correction_rounds = 0;         // plan-correct-measure rounds run in this cycle
+  double height_error = 0.0;         // m, Delta H_i = i H_n - H_a,i
+  int next_layers = 0;               // n_{i+1}
+  CorrectionPlan plan;               // the plan made on this cycle's scan
 };
 
 /// The cycles of a build and its totals.
 struct BuildOutcome {
   std::vector<CycleRecord> cycles;
-  int nominal_layers = 0;         // in all cycles
-  int correction_layers = 0;      // in all cycles
-  double final_height = 0.0;      // m, last H_a
+  int nominal_layers = 0;     // in all cycles
+  int correction_layers = 0;  // in all cycles
+  double final_height = 0.0;  // m, last H_a
   bool cancelled = false;
 };
 
@@ -104,8 +104,8 @@ struct SurfaceStats {
 };
 /// The surface statistics of a scan inside the section; points within edge_margin (m) of the
 /// section's boundary are left out, as in the planner.
-SurfaceStats measureSurface(const Cloud& scan, const std::vector<PolygonWithHoles>& section,
-                            const FilterParams& filter, double edge_margin = 0.0);
+SurfaceStats measureSurface(const Cloud& scan, const std::vector<PolygonWithHoles>& section, const FilterParams& filter,
+                            double edge_margin = 0.0);
 
 /// Runs the build to total_height. Throws std::invalid_argument for a bad spec, and lets the
 /// backend's faults through (the cycle records made so far are in the observer's hands).

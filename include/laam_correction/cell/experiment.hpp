@@ -31,8 +31,8 @@ class TwinCell : public CellBackend {
  public:
   /// rapid == nullptr: the MotionProfile model; else the emulated controller (RAPID writer +
   /// interpreter), as the simulated cell moves. scan_pitch (m) and noise (sigma, m) of the scan.
-  TwinCell(DepositionTwin& twin, const MotionProfile& motion, const RapidMotion* rapid, double scan_pitch,
-           double noise, std::uint32_t seed);
+  TwinCell(DepositionTwin& twin, const MotionProfile& motion, const RapidMotion* rapid, double scan_pitch, double noise,
+           std::uint32_t seed);
   /// Deposits the path, then idles the twin for inter_layer_time (the robot returns to the start).
   void execute(const ToolPath& path, const std::string& what) override;
   /// Samples the height map every scan_pitch with Gaussian noise; records a snapshot.
@@ -54,37 +54,37 @@ class TwinCell : public CellBackend {
 /// The build strategy of the "strategy" build: what a real cell can change besides the paper's
 /// planner (docs/experiment.md). Defaults = the tuned set.
 struct ExperimentStrategy {
-  double nominal_inset = 0.00085;  // m, nominal hatch on the section shrunk by this
-  bool nominal_cross = true;       // nominal layers alternate 0 / 90 deg
-  int nominal_stride = 3;          // nominal tracks in 3 interleaved passes
-  int stride = 3;                  // correction tracks in 3 interleaved passes
-  bool alternate_hatch = true;     // odd correction layers on the perpendicular hatch
-  double end_trim = 0.0005;        // m, correction tracks pulled back at both ends
-  double region_inset = 0.0;       // m
+  double nominal_inset = 0.00085;                 // m, nominal hatch on the section shrunk by this
+  bool nominal_cross = true;                      // nominal layers alternate 0 / 90 deg
+  int nominal_stride = 3;                         // nominal tracks in 3 interleaved passes
+  int stride = 3;                                 // correction tracks in 3 interleaved passes
+  bool alternate_hatch = true;                    // odd correction layers on the perpendicular hatch
+  double end_trim = 0.0005;                       // m, correction tracks pulled back at both ends
+  double region_inset = 0.0;                      // m
   double min_on = PlannerParams{}.min_on_length;  // m
   int rounds = 1;
-  bool fill_to_top = true;         // last cycle filled to the final height (nearest layer)
-  bool peaks_below = true;         // last cycle's nominal layers keep the peaks below the top
+  bool fill_to_top = true;  // last cycle filled to the final height (nearest layer)
+  bool peaks_below = true;  // last cycle's nominal layers keep the peaks below the top
 };
 
 /// Everything the experiment's builds depend on (laam_experiment's flags).
 struct ExperimentConfig {
-  std::uint32_t seed = 1;   // powder-flow seed, the same for every build
-  int layers = 32;          // nominal layers (paper: 32)
-  int per_cycle = 8;        // layers per cycle, H_n / h (paper: 8)
-  double resolution = 1e-4;   // m, twin height-map cell
-  double scan_pitch = 2e-4;   // m, scan point spacing
-  double scan_noise = 4e-6;   // m, scan noise sigma
-  double edge_margin = 0.001; // m, planner edge margin for delta h, both corrected builds
-  double fine_dwell = -1.0;   // s, dwell at fine points; < 0: MotionProfile's default
-  bool rapid = false;         // true: motion through the cell's RAPID program (rapid_motion)
-  RapidMotion rapid_motion;   // the simulated cell's values unless the caller changes them
+  std::uint32_t seed = 1;       // powder-flow seed, the same for every build
+  int layers = 32;              // nominal layers (paper: 32)
+  int per_cycle = 8;            // layers per cycle, H_n / h (paper: 8)
+  double resolution = 1e-4;     // m, twin height-map cell
+  double scan_pitch = 2e-4;     // m, scan point spacing
+  double scan_noise = 4e-6;     // m, scan noise sigma
+  double edge_margin = 0.001;   // m, planner edge margin for delta h, both corrected builds
+  double fine_dwell = -1.0;     // s, dwell at fine points; < 0: MotionProfile's default
+  bool rapid = false;           // true: motion through the cell's RAPID program (rapid_motion)
+  RapidMotion rapid_motion;     // the simulated cell's values unless the caller changes them
   DepositionParams deposition;  // the twin (its seed is set from `seed`)
   ExperimentStrategy strategy;
 
-  static constexpr double kLayerHeight = 0.0005;   // m, h (Table 1)
-  static constexpr double kMapHalfSize = 0.020;    // m, the twin's map is +-this in x and y
-  static constexpr double kBlockSize = 0.030;      // m, the block's square cross-section
+  static constexpr double kLayerHeight = 0.0005;  // m, h (Table 1)
+  static constexpr double kMapHalfSize = 0.020;   // m, the twin's map is +-this in x and y
+  static constexpr double kBlockSize = 0.030;     // m, the block's square cross-section
 };
 
 /// The three builds of the experiment.
@@ -102,8 +102,7 @@ struct ExperimentRun {
 };
 
 /// Builds one of the three on a fresh twin; obs sees the build cycle's steps.
-ExperimentRun runExperimentBuild(const ExperimentConfig& config, ExperimentBuild build,
-                                 const BuildObserver& obs = {});
+ExperimentRun runExperimentBuild(const ExperimentConfig& config, ExperimentBuild build, const BuildObserver& obs = {});
 
 /// The experiment's builds: a run per build (empty where it was not built) and the builds the
 /// report shows, in order.

@@ -35,13 +35,13 @@ struct EmulatorOptions {
   // EGM position stream (EgmRobot) to this UDP address; port 0 disables it.
   std::string egm_host = "127.0.0.1";
   int egm_port = 6510;
-  double egm_rate = 250.0;       // Hz of controller time
-  double time_scale = 1.0;       // controller seconds per real second
+  double egm_rate = 250.0;  // Hz of controller time
+  double time_scale = 1.0;  // controller seconds per real second
   // Faults for the bridge's tests.
-  bool refuse_upload = false;          // PUT /fileservice answers 403
-  double drop_connection_after = -1;   // s of controller time: HTTP server and EGM go silent
-  double estop_at = -1;                // s of controller time: emergency stop
-  bool motors_on = true;               // start in motors-on (AUTO), as after the operator's motors-on
+  bool refuse_upload = false;         // PUT /fileservice answers 403
+  double drop_connection_after = -1;  // s of controller time: HTTP server and EGM go silent
+  double estop_at = -1;               // s of controller time: emergency stop
+  bool motors_on = true;              // start in motors-on (AUTO), as after the operator's motors-on
   std::vector<std::string> signals = {"doLaserOn", "doScanTrigger", "doPowderOn", "doGasOn"};
   std::string signal_device = "Local/DRV_1";  // network/device shown in signal paths
   rapid::MotionConfig motion;
@@ -113,15 +113,15 @@ class ControllerEmulator {
   std::map<std::string, std::string> files_;  // $HOME/<name> -> content
   std::map<std::string, Session> sessions_;   // by -http-session- id
   std::vector<std::string> nonces_;
-  std::string mastership_owner_;              // session id, "" = free
+  std::string mastership_owner_;  // session id, "" = free
   std::vector<ElogMessage> elog_;
   std::vector<rapid::IoEvent> io_events_;
   int elog_seq_ = 0;
-  std::string ctrlstate_;                     // motoron | motoroff | emergencystop
+  std::string ctrlstate_;  // motoron | motoroff | emergencystop
   bool program_ended_ = false;
-  double time_ = 0.0;                         // controller seconds
+  double time_ = 0.0;  // controller seconds
   double next_egm_ = 0.0;
-  double epoch_ = 0.0;                        // wall clock at start, s since 1970
+  double epoch_ = 0.0;  // wall clock at start, s since 1970
   std::uint32_t egm_seq_ = 0;
   std::uint64_t rng_state_ = 0;
 };

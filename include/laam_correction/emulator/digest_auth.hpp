@@ -35,8 +35,8 @@ struct DigestCheck {
 /// Checks an Authorization header of a `method` request against `user` / `password` (realm
 /// kRwsRealm, with or without qop). Whether the nonce is one the server issued is the caller's
 /// check: DigestCheck::nonce.
-DigestCheck checkDigest(const std::string& authorization, const std::string& method,
-                        const std::string& user, const std::string& password);
+DigestCheck checkDigest(const std::string& authorization, const std::string& method, const std::string& user,
+                        const std::string& password);
 
 }  // namespace emu
 }  // namespace laam

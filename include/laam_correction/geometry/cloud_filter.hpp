@@ -15,9 +15,9 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 /// Step 1's filters: voxel-grid down-sampling and statistical outlier removal.
 struct FilterParams {
-  double voxel_size = 0.0003;     // m, voxel edge; <= 0 disables down-sampling (authors: 0.3 mm)
-  int outlier_mean_k = 20;        // neighbours for statistical outlier removal; 0 disables it
-  double outlier_stddev = 2.0;    // dimensionless: keep points within mean + k*stddev distance
+  double voxel_size = 0.0003;   // m, voxel edge; <= 0 disables down-sampling (authors: 0.3 mm)
+  int outlier_mean_k = 20;      // neighbours for statistical outlier removal; 0 disables it
+  double outlier_stddev = 2.0;  // dimensionless: keep points within mean + k*stddev distance
 };
 
 /// How many points each filter stage received, dropped and kept.

@@ -21,8 +21,8 @@ enum class HullStatus {
 /// A concave hull (Appendix A) of one cluster's points, m.
 struct ConcaveHull {
   HullStatus status = HullStatus::TooFewPoints;
-  Ring ring;                 // CCW, closing vertex not repeated
-  int removed_triangles = 0; // triangles carved away from the convex hull
+  Ring ring;                  // CCW, closing vertex not repeated
+  int removed_triangles = 0;  // triangles carved away from the convex hull
 };
 
 /// delta in metres (paper: 4 mm). Duplicated points are merged first.

@@ -24,8 +24,8 @@ enum class PointKind { Noise, Core, Border };
 /// Per-point cluster labels and kinds, and the number of clusters.
 struct DbscanResult {
   static constexpr int kNoise = -1;
-  std::vector<int> labels;        // per input point: cluster id or kNoise
-  std::vector<PointKind> kinds;   // per input point
+  std::vector<int> labels;       // per input point: cluster id or kNoise
+  std::vector<PointKind> kinds;  // per input point
   int cluster_count = 0;
 
   /// Indices of the points of one cluster (core and border), in input order.

@@ -21,8 +21,7 @@ CloudFormat parseCloudFormat(const std::string& name);  // "auto", "pcd", "ply",
 
 /// Reads the file and scales every coordinate by unit_to_metre (1 for metres, 0.001 for mm).
 /// Throws IoError with a one-line reason (missing file, unknown format, unparsable line).
-Cloud::Ptr loadCloud(const std::string& path, CloudFormat format = CloudFormat::Auto,
-                     double unit_to_metre = 1.0);
+Cloud::Ptr loadCloud(const std::string& path, CloudFormat format = CloudFormat::Auto, double unit_to_metre = 1.0);
 
 /// What levelCloud did: the transform applied and the tilt and yaw it removed.
 struct LevelingResult {

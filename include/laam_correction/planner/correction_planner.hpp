@@ -25,54 +25,55 @@ namespace laam {
 
 /// Every parameter of the correction planner (Fig. 7), SI units; defaults are the paper's / authors' values.
 struct PlannerParams {
-  FilterParams filter;           // voxel grid and outlier removal
-  DbscanParams dbscan;           // eps (m), min_pts
-  double hull_delta = 0.004;     // m, concave-hull tolerance delta (paper: 4 mm)
-  bool hull_core_only = false;   // hull from core points only (the authors' notebook) or core+border
-  double boundary_snap = 0.0008; // m: bulge points this close to the cross-section boundary are
-                                 // extended onto it, so an edge bulge cuts a notch instead of
-                                 // leaving a sliver the scanner could not see; 0 disables
-  ZigzagParams zigzag;           // dx, dy (m), nl
-  double layer_height = 0.0005;  // m, h (Table 1: 0.5 mm)
-  double print_speed = 0.02;     // m/s (Table 1: 20 mm/s)
-  double travel_speed = 0.05;    // m/s, laser-off moves
-  double min_on_length = 0.001;  // m, shorter laser-on pieces are travelled with the laser off
-                                 // (half the 2 mm beam of Table 1); 0 keeps every piece
-  int max_layers = 40;           // refuse to plan more correction layers than this
-  double edge_margin = 0.0;      // m: points this close to the cross-section boundary are left
-                                 // out of z_min / z_max / delta h (a rolled-off edge is not a dent
-                                 // that deposition can fill); 0 = the paper's statistics
-  double max_top = std::numeric_limits<double>::infinity();  // m: never plan a layer whose
-                                 // top (z_ref) lies above this, e.g. the part's final height
-  double region_inset = 0.0;     // m: the deposition region keeps this far from the cross-section
-                                 // boundary. A correction track that runs into a wall ends there
-                                 // with its end dwell half beside the part (material outside the
-                                 // walls) and raises the rim the nominal layers already overbuild;
-                                 // 0 = the paper's region (up to the theoretical boundary)
-  double end_trim = 0.0;         // m: every correction track (maximal laser-on run) starts and ends
-                                 // this far inside its piece. The robot stops at a track's fine
-                                 // points with the melt pool still there, so a track end leaves a
-                                 // bump about one beam radius wide; pulled back by about that it
-                                 // fills its own dent instead of the bulge next to it. Tracks
-                                 // shorter than 2 end_trim + min_on_length are dropped. 0 = the paper
-  bool fill_to_nearest = false;  // false (paper): layer k fills every point below z_ref(k), so a
-                                 // point ends between the top plane and one layer above it (on
-                                 // average h/2 too high). true: only points more than h/2 below
-                                 // z_ref(k), so every point ends within h/2 of the top plane
-  bool anchor_top = false;       // false (paper): planes z_min + k h up to the highest point.
-                                 // true (with a finite max_top): the planes end exactly at max_top,
-                                 // z_ref(k) = max_top - (K - k) h with K = round((max_top - z_min) / h):
-                                 // the part's last cycle is filled to its final height, not to its
-                                 // highest bump; correct = K > 0
-  int track_stride = 1;          // 1 (paper): the lines of a layer are deposited in order, each
-                                 // next to the one before (zigzag). s > 1: in s passes, every s-th
-                                 // line per pass, so a track's neighbours were deposited a pass
-                                 // earlier and the heat of the last track has gone: a small
-                                 // correction region is not overfilled by heat accumulation
-  bool alternate_hatch = false;  // false (paper): every correction layer on the zigzag (dx, dy).
-                                 // true: odd layers on (dy, dx), the perpendicular hatch, so the
-                                 // track ends (where the robot stops) of consecutive layers do not
-                                 // stack on the same edge of the region
+  FilterParams filter;            // voxel grid and outlier removal
+  DbscanParams dbscan;            // eps (m), min_pts
+  double hull_delta = 0.004;      // m, concave-hull tolerance delta (paper: 4 mm)
+  bool hull_core_only = false;    // hull from core points only (the authors' notebook) or core+border
+  double boundary_snap = 0.0008;  // m: bulge points this close to the cross-section boundary are
+                                  // extended onto it, so an edge bulge cuts a notch instead of
+                                  // leaving a sliver the scanner could not see; 0 disables
+  ZigzagParams zigzag;            // dx, dy (m), nl
+  double layer_height = 0.0005;   // m, h (Table 1: 0.5 mm)
+  double print_speed = 0.02;      // m/s (Table 1: 20 mm/s)
+  double travel_speed = 0.05;     // m/s, laser-off moves
+  double min_on_length = 0.001;   // m, shorter laser-on pieces are travelled with the laser off
+                                  // (half the 2 mm beam of Table 1); 0 keeps every piece
+  int max_layers = 40;            // refuse to plan more correction layers than this
+  double edge_margin = 0.0;       // m: points this close to the cross-section boundary are left
+                                  // out of z_min / z_max / delta h (a rolled-off edge is not a dent
+                                  // that deposition can fill); 0 = the paper's statistics
+  double max_top =
+      std::numeric_limits<double>::infinity();  // m: never plan a layer whose
+                                                // top (z_ref) lies above this, e.g. the part's final height
+  double region_inset = 0.0;                    // m: the deposition region keeps this far from the cross-section
+                                                // boundary. A correction track that runs into a wall ends there
+                                                // with its end dwell half beside the part (material outside the
+                                                // walls) and raises the rim the nominal layers already overbuild;
+                                                // 0 = the paper's region (up to the theoretical boundary)
+  double end_trim = 0.0;                        // m: every correction track (maximal laser-on run) starts and ends
+                                                // this far inside its piece. The robot stops at a track's fine
+                                                // points with the melt pool still there, so a track end leaves a
+                                                // bump about one beam radius wide; pulled back by about that it
+                                                // fills its own dent instead of the bulge next to it. Tracks
+                                                // shorter than 2 end_trim + min_on_length are dropped. 0 = the paper
+  bool fill_to_nearest = false;                 // false (paper): layer k fills every point below z_ref(k), so a
+                                                // point ends between the top plane and one layer above it (on
+                                                // average h/2 too high). true: only points more than h/2 below
+                                                // z_ref(k), so every point ends within h/2 of the top plane
+  bool anchor_top = false;                      // false (paper): planes z_min + k h up to the highest point.
+                                                // true (with a finite max_top): the planes end exactly at max_top,
+                                                // z_ref(k) = max_top - (K - k) h with K = round((max_top - z_min) / h):
+                                                // the part's last cycle is filled to its final height, not to its
+                                                // highest bump; correct = K > 0
+  int track_stride = 1;                         // 1 (paper): the lines of a layer are deposited in order, each
+                                                // next to the one before (zigzag). s > 1: in s passes, every s-th
+                                                // line per pass, so a track's neighbours were deposited a pass
+                                                // earlier and the heat of the last track has gone: a small
+                                                // correction region is not overfilled by heat accumulation
+  bool alternate_hatch = false;                 // false (paper): every correction layer on the zigzag (dx, dy).
+                                                // true: odd layers on (dy, dx), the perpendicular hatch, so the
+                                                // track ends (where the robot stops) of consecutive layers do not
+                                                // stack on the same edge of the region
 };
 
 /// assembleToolPath in `stride` passes: pass r takes the grid's lines r, r + stride, ...; the
@@ -89,25 +90,25 @@ void trimTrackEnds(ToolPath& path, double trim, double min_length = 0.0, double 
 /// One DBSCAN cluster of a layer and its hull.
 struct ClusterInfo {
   int id = 0;
-  int size = 0;        // core + border points
-  int core = 0;        // core points
-  ConcaveHull hull;    // hull actually used (degenerate clusters get a padded box)
+  int size = 0;             // core + border points
+  int core = 0;             // core points
+  ConcaveHull hull;         // hull actually used (degenerate clusters get a padded box)
   std::vector<Ring> dents;  // hulls of below-plane areas enclosed by this bulge: holes of it
 };
 
 /// One correction layer: the points above its reference plane, clusters, region and tool path.
 struct LayerPlan {
-  int index = 0;                 // 0-based correction layer
-  double z_ref = 0.0;            // m, reference plane of this layer
-  double z_tool = 0.0;           // m, nozzle focus height = z_ref - h
-  std::vector<Point2> above;     // projected points above z_ref
-  std::vector<int> labels;       // DBSCAN label per point of `above`
+  int index = 0;              // 0-based correction layer
+  double z_ref = 0.0;         // m, reference plane of this layer
+  double z_tool = 0.0;        // m, nozzle focus height = z_ref - h
+  std::vector<Point2> above;  // projected points above z_ref
+  std::vector<int> labels;    // DBSCAN label per point of `above`
   std::vector<ClusterInfo> clusters;
   std::vector<PolygonWithHoles> region;  // deposition region
-  ToolPath toolpath;             // this layer's segments
-  std::vector<Point2> enclosed_below;  // below-plane points inside a bulge hull (dent candidates)
-  double region_area = 0.0;      // m^2
-  double hull_area = 0.0;        // m^2, cross-section area not in the region (bulges)
+  ToolPath toolpath;                     // this layer's segments
+  std::vector<Point2> enclosed_below;    // below-plane points inside a bulge hull (dent candidates)
+  double region_area = 0.0;              // m^2
+  double hull_area = 0.0;                // m^2, cross-section area not in the region (bulges)
 };
 
 /// Wall time of each planner stage (s), to compare with the paper's 3.06 s per layer.
@@ -118,18 +119,18 @@ struct StageTimes {
 /// The planner's result for one scan: statistics, delta h, the correction layers and their tool path.
 struct CorrectionPlan {
   FilterStats filter_stats;
-  std::size_t points_inside = 0;  // filtered points inside the cross-section
-  double z_min = 0.0;             // m, lowest filtered point inside the cross-section
-  double z_max = 0.0;             // m, highest
-  double z_mean = 0.0;            // m
-  double delta_h = 0.0;           // m, z_max - z_min
-  double layer_height = 0.0;      // m, h used
-  bool correct = false;           // delta_h > h
-  std::vector<LayerPlan> layers;  // K correction layers, bottom first
-  ToolPath toolpath;              // all layers in order
-  double volume_below_top = 0.0;  // m^3, material needed to bring the surface to z_max (estimate)
-  double volume_above_mean = 0.0; // m^3, material above the mean height (estimate)
-  StageTimes times;               // wall time per stage, summed over layers
+  std::size_t points_inside = 0;   // filtered points inside the cross-section
+  double z_min = 0.0;              // m, lowest filtered point inside the cross-section
+  double z_max = 0.0;              // m, highest
+  double z_mean = 0.0;             // m
+  double delta_h = 0.0;            // m, z_max - z_min
+  double layer_height = 0.0;       // m, h used
+  bool correct = false;            // delta_h > h
+  std::vector<LayerPlan> layers;   // K correction layers, bottom first
+  ToolPath toolpath;               // all layers in order
+  double volume_below_top = 0.0;   // m^3, material needed to bring the surface to z_max (estimate)
+  double volume_above_mean = 0.0;  // m^3, material above the mean height (estimate)
+  StageTimes times;                // wall time per stage, summed over layers
   std::vector<std::string> warnings;
 };
 
@@ -148,12 +149,11 @@ std::vector<Ring> boundaryBand(const PolygonWithHoles& section, double width);
 int correctionLayerCount(double delta_h, double layer_height);
 
 /// Plans one correction layer on an already filtered cloud (steps 2-8).
-LayerPlan planLayer(const Cloud& filtered, const PolygonWithHoles& cross_section, double z_ref,
-                    int index, const PlannerParams& params, StageTimes* times = nullptr);
+LayerPlan planLayer(const Cloud& filtered, const PolygonWithHoles& cross_section, double z_ref, int index,
+                    const PlannerParams& params, StageTimes* times = nullptr);
 
 /// The whole pipeline. Throws PlanningError (empty cloud, no finite point, no point inside the
 /// cross-section, too many layers, grid not covering the region) and InvalidPolygon.
-CorrectionPlan planCorrection(const Cloud& scan, const PolygonWithHoles& cross_section,
-                              const PlannerParams& params);
+CorrectionPlan planCorrection(const Cloud& scan, const PolygonWithHoles& cross_section, const PlannerParams& params);
 
 }  // namespace laam

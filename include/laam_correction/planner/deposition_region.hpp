@@ -27,8 +27,7 @@ PolygonWithHoles normalised(const PolygonWithHoles& polygon);
 /// cross_section minus the union of the hulls. Hulls may cross, touch or lie outside the
 /// cross-section. Rings with fewer than 3 vertices are ignored. The result has outer rings
 /// CCW and holes CW; its vertices are the exact result rounded to double.
-std::vector<PolygonWithHoles> depositionRegion(const PolygonWithHoles& cross_section,
-                                               const std::vector<Ring>& hulls);
+std::vector<PolygonWithHoles> depositionRegion(const PolygonWithHoles& cross_section, const std::vector<Ring>& hulls);
 
 /// A bulge whose hull encloses low areas: the hull minus its dents (hulls of the below-plane
 /// points it encloses; a raised rim around a low centre, as the saddle of an uncorrected block).

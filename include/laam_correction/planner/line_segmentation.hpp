@@ -21,8 +21,7 @@ struct LinePiece {
 };
 
 /// Pieces cover a..b in order, consecutive pieces have different labels.
-std::vector<LinePiece> segmentLine(const Point2& a, const Point2& b,
-                                   const std::vector<PolygonWithHoles>& region);
+std::vector<LinePiece> segmentLine(const Point2& a, const Point2& b, const std::vector<PolygonWithHoles>& region);
 
 /// Exact point-in-region test used for labelling: true when strictly inside an outer ring and
 /// strictly outside each of its holes.

@@ -22,7 +22,7 @@ struct ToolPath {
   std::vector<ToolSegment> segments;
 
   /// Total length of the laser-on segments (m).
-  double laserOnLength() const;   // m
+  double laserOnLength() const;  // m
   /// Total length of the laser-off (travel) segments (m).
   double laserOffLength() const;  // m
 };

@@ -36,7 +36,6 @@ struct ZigzagGrid {
 
 /// Lines of the grid anchored at origin, clipped to the axis-aligned box [min, max].
 /// Throws std::invalid_argument for dx <= 0, dy == 0, nl < 0 or a non-finite value.
-ZigzagGrid zigzagGrid(const ZigzagParams& params, const Point2& origin, const Point2& box_min,
-                      const Point2& box_max);
+ZigzagGrid zigzagGrid(const ZigzagParams& params, const Point2& origin, const Point2& box_min, const Point2& box_max);
 
 }  // namespace laam

@@ -36,9 +36,9 @@ struct BuildFolderCycle {
   int cycle = 0;
   bool has_report = false;  // false: the build stopped inside this cycle (only scans, if any)
   int nominal_layers = 0;
-  double nominal_top = 0.0;     // m, nominal top after the cycle's nominal layers
-  double height_before = 0.0;   // m, measured reference height before correction
-  double delta_h = 0.0;         // m
+  double nominal_top = 0.0;    // m, nominal top after the cycle's nominal layers
+  double height_before = 0.0;  // m, measured reference height before correction
+  double delta_h = 0.0;        // m
   bool corrected = false;
   int correction_layers = 0;
   double plan_time = 0.0;            // s, all correction layers of the cycle
@@ -66,8 +66,8 @@ struct BuildFolder {
   bool success = false;
   std::string message;
   int nominal_layers = 0, correction_layers = 0;
-  double final_height = 0.0, height_error = 0.0;  // m
-  std::optional<double> volume_error;             // m^3
+  double final_height = 0.0, height_error = 0.0;                // m
+  std::optional<double> volume_error;                           // m^3
   std::optional<Eigen::Vector2d> section_centre, section_size;  // m, workpiece frame
 };
 

@@ -21,11 +21,11 @@ struct ComparisonTable {
 };
 
 /// The paper's (Sec. 4.1) integrated absolute volume error uncorrected, 1767.6 mm^3.
-constexpr double kPaperVolumeErrorOpen = 1767.6e-9;       // m^3
+constexpr double kPaperVolumeErrorOpen = 1767.6e-9;  // m^3
 /// The paper's integrated absolute volume error corrected, 334.1 mm^3.
-constexpr double kPaperVolumeErrorCorrected = 334.1e-9;   // m^3
+constexpr double kPaperVolumeErrorCorrected = 334.1e-9;  // m^3
 /// The paper's planning time per correction layer.
-constexpr double kPaperPlanTimePerLayer = 3.06;           // s
+constexpr double kPaperPlanTimePerLayer = 3.06;  // s
 
 /// Rows: status, volume error (mm^3), final height error (mm), delta h per cycle (mm), correction
 /// layers, planning time per correction layer (s). An incomplete build reports what its cycles

@@ -11,11 +11,9 @@
 namespace laam {
 
 /// Draws the plan, one panel_size_px panel per correction layer (a single panel when there is none).
-cv::Mat drawPlan(const CorrectionPlan& plan, const PolygonWithHoles& cross_section,
-                 int panel_size_px = 600);
+cv::Mat drawPlan(const CorrectionPlan& plan, const PolygonWithHoles& cross_section, int panel_size_px = 600);
 
 /// Encodes as PNG and writes atomically. Throws IoError.
-void writePlanImage(const std::string& path, const CorrectionPlan& plan,
-                    const PolygonWithHoles& cross_section);
+void writePlanImage(const std::string& path, const CorrectionPlan& plan, const PolygonWithHoles& cross_section);
 
 }  // namespace laam

@@ -48,13 +48,13 @@ struct AssemblerParams {
 /// Every profile and point is accounted for: received = kept + invalid + out_of_range (points)
 /// and profiles = assembled + no_tf (profiles).
 struct AssemblerCounters {
-  std::uint64_t profiles = 0;            // profiles offered while a scan was running
-  std::uint64_t profiles_assembled = 0;  // profiles placed with a pose
-  std::uint64_t profiles_no_tf = 0;      // profiles dropped: no pose at their stamp
-  std::uint64_t points_received = 0;     // points of assembled profiles
-  std::uint64_t points_invalid = 0;      // non-finite (sensor saw nothing)
-  std::uint64_t points_out_of_range = 0; // finite but outside [range_min, range_max]
-  std::uint64_t points_kept = 0;         // in the cloud
+  std::uint64_t profiles = 0;             // profiles offered while a scan was running
+  std::uint64_t profiles_assembled = 0;   // profiles placed with a pose
+  std::uint64_t profiles_no_tf = 0;       // profiles dropped: no pose at their stamp
+  std::uint64_t points_received = 0;      // points of assembled profiles
+  std::uint64_t points_invalid = 0;       // non-finite (sensor saw nothing)
+  std::uint64_t points_out_of_range = 0;  // finite but outside [range_min, range_max]
+  std::uint64_t points_kept = 0;          // in the cloud
 };
 
 /// The flange pose T_R^E at a time stamp (s).
@@ -67,7 +67,7 @@ struct PoseSample {
 struct AssembledScan {
   ScanCloud::Ptr cloud;  // in the frame of the poses given (workpiece)
   AssemblerCounters counters;
-  std::vector<PoseSample> poses;  // flange pose per assembled profile
+  std::vector<PoseSample> poses;               // flange pose per assembled profile
   double start_stamp = 0.0, stop_stamp = 0.0;  // s
   Pose T_E_S = Pose::Identity();
   std::string frame_id, sensor_frame, flange_frame;
@@ -136,20 +136,20 @@ CircleFit fitCircle(const std::vector<Eigen::Vector2d>& xz, double outlier_thres
 
 /// One profile of the calibration sphere with the flange pose at its stamp.
 struct SphereProfile {
-  Pose T_R_E = Pose::Identity();       // flange pose at the profile's stamp (robot frame)
-  std::vector<Eigen::Vector2d> xz;     // profile points (sensor x, z), m
+  Pose T_R_E = Pose::Identity();    // flange pose at the profile's stamp (robot frame)
+  std::vector<Eigen::Vector2d> xz;  // profile points (sensor x, z), m
 };
 
 /// Inputs of the sphere calibration: radius, CAD guess and the checks on the pose set.
 struct HandEyeCalibrationParams {
-  double sphere_radius = 0.0127;       // m (a 1" precision sphere)
+  double sphere_radius = 0.0127;          // m (a 1" precision sphere)
   Pose initial_guess = Pose::Identity();  // T_E^S from CAD (config/hand_eye.yaml); picks the
                                           // side of the laser plane the centre lies on
-  int side = 0;                        // +1 / -1: centre on sensor +y / -y for every profile; 0: from the guess
-  double outlier_threshold = 1e-4;     // m, circle-fit rejection
-  double min_circle_ratio = 0.2;       // r / R: shallower cuts are too sensitive and are rejected
-  double max_circle_ratio = 0.98;      // r / R: cuts near the equator cannot tell the side
-  std::size_t min_points = 20;         // per profile
+  int side = 0;                           // +1 / -1: centre on sensor +y / -y for every profile; 0: from the guess
+  double outlier_threshold = 1e-4;        // m, circle-fit rejection
+  double min_circle_ratio = 0.2;          // r / R: shallower cuts are too sensitive and are rejected
+  double max_circle_ratio = 0.98;         // r / R: cuts near the equator cannot tell the side
+  std::size_t min_points = 20;            // per profile
   std::size_t min_poses = 6;
   double min_rotation_spread_deg = 15.0;  // the flange orientations must differ this much ...
   double min_axis_spread_deg = 20.0;      // ... about two clearly different axes
@@ -161,11 +161,11 @@ struct HandEyeCalibrationParams {
 struct HandEyeCalibrationResult {
   Pose T_E_S = Pose::Identity();
   Eigen::Vector3d sphere_centre_R = Eigen::Vector3d::Zero();  // m, robot frame
-  double rms = 0.0;                 // m, spread of the centres in the robot frame
-  double max_residual = 0.0;        // m
-  double condition = 0.0;           // of J^T J at the solution
+  double rms = 0.0;                                           // m, spread of the centres in the robot frame
+  double max_residual = 0.0;                                  // m
+  double condition = 0.0;                                     // of J^T J at the solution
   int iterations = 0;
-  std::vector<std::size_t> used;    // indices of the profiles used
+  std::vector<std::size_t> used;      // indices of the profiles used
   std::vector<std::string> rejected;  // one line per rejected profile (index: reason)
 };
 

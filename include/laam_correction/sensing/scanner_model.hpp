@@ -27,9 +27,9 @@ class HeightField {
   /// Surface height at (x, y), m.
   virtual double height(double x, double y) const = 0;  // m
   /// Lower bound of height() everywhere (m).
-  virtual double minZ() const = 0;                      // m, lower bound of height()
+  virtual double minZ() const = 0;  // m, lower bound of height()
   /// Upper bound of height() everywhere (m).
-  virtual double maxZ() const = 0;                      // m, upper bound of height()
+  virtual double maxZ() const = 0;  // m, upper bound of height()
   /// m, an upper bound of height() over the box [x0, x1] x [y0, y1] (x0 <= x1, y0 <= y1); never
   /// below the true maximum. The ray caster skips every stretch of a ray that stays above it
   /// (empty-space skipping); the default, the global maxZ(), skips nothing inside the band.
@@ -87,29 +87,29 @@ class SphereOnPlate : public HeightField {
 
 /// The line scanner (scanCONTROL 2950-50): resolution, range, field of view, noise and faults.
 struct ScannerParams {
-  int resolution = 640;              // points per profile: 160..1280 in steps of 160
-  double z_start = 0.070;            // m, start of the measuring range
-  double z_mid = 0.095;              // m, mid-range (reference distance)
-  double z_end = 0.120;              // m, end of the measuring range
-  double width_start = 0.042;        // m, line length at z_start
-  double width_mid = 0.050;          // m, line length at z_mid
-  double width_end = 0.058;          // m, line length at z_end
-  double z_digit = 2e-6;             // m, resolution of the reported z (quantisation)
-  double noise_sigma = 4e-6;         // m, 1-sigma z noise (reference resolution)
-  double camera_y = 0.035;           // m, camera position in the sensor frame (triangulation base)
-  double camera_z = 0.0;             // m
-  double march_step = 5e-4;          // m, ray-marching step (refined by regula falsi to < 10 nm);
-                                     // the twin has no feature narrower than its 2 mm melt pool.
-                                     // Stretches above HeightField::maxZIn are skipped whole.
-  double search_beyond = 0.030;      // m, rays are followed to z_end + this (out-of-range hits)
-  bool out_of_range_as_invalid = true;  // true: like the sensor, report +inf out of range
-  double spatter_probability = 0.0;  // per point: a powder particle in the fan above the surface
-  double spatter_max_height = 0.003; // m, spatter appears up to this far above the surface
-  double dropout_probability = 0.0;  // per point, random loss of the return
-  double shiny_fraction = 0.0;       // fraction of the surface that is a specular (shiny) spot
-  double shiny_spot_size = 5e-4;     // m, size of one shiny spot (fixed on the part)
+  int resolution = 640;                    // points per profile: 160..1280 in steps of 160
+  double z_start = 0.070;                  // m, start of the measuring range
+  double z_mid = 0.095;                    // m, mid-range (reference distance)
+  double z_end = 0.120;                    // m, end of the measuring range
+  double width_start = 0.042;              // m, line length at z_start
+  double width_mid = 0.050;                // m, line length at z_mid
+  double width_end = 0.058;                // m, line length at z_end
+  double z_digit = 2e-6;                   // m, resolution of the reported z (quantisation)
+  double noise_sigma = 4e-6;               // m, 1-sigma z noise (reference resolution)
+  double camera_y = 0.035;                 // m, camera position in the sensor frame (triangulation base)
+  double camera_z = 0.0;                   // m
+  double march_step = 5e-4;                // m, ray-marching step (refined by regula falsi to < 10 nm);
+                                           // the twin has no feature narrower than its 2 mm melt pool.
+                                           // Stretches above HeightField::maxZIn are skipped whole.
+  double search_beyond = 0.030;            // m, rays are followed to z_end + this (out-of-range hits)
+  bool out_of_range_as_invalid = true;     // true: like the sensor, report +inf out of range
+  double spatter_probability = 0.0;        // per point: a powder particle in the fan above the surface
+  double spatter_max_height = 0.003;       // m, spatter appears up to this far above the surface
+  double dropout_probability = 0.0;        // per point, random loss of the return
+  double shiny_fraction = 0.0;             // fraction of the surface that is a specular (shiny) spot
+  double shiny_spot_size = 5e-4;           // m, size of one shiny spot (fixed on the part)
   double shiny_dropout_probability = 0.9;  // per point on a shiny spot
-  double max_profile_rate = 2000.0;  // Hz, profile frequency limit
+  double max_profile_rate = 2000.0;        // Hz, profile frequency limit
   std::uint32_t seed = 1;
 };
 

@@ -25,8 +25,8 @@
 namespace laam {
 
 /// Bilinear height of a row-major grid at (x, y), clamped to the nearest edge outside (m).
-double sampleHeightGrid(const float* z, int width, int height, double resolution, double origin_x,
-                        double origin_y, double x, double y);
+double sampleHeightGrid(const float* z, int width, int height, double resolution, double origin_x, double origin_y,
+                        double x, double y);
 
 /// Regular grid of surface heights; row-major (y rows, x columns), like laam_correction/HeightMap.
 struct HeightGrid {
@@ -57,8 +57,7 @@ struct HeightGrid {
 
 /// A flat grid covering [x_min, x_max] x [y_min, y_max] at height z0.
 /// Throws std::invalid_argument for resolution <= 0, an empty or non-finite box.
-HeightGrid makeHeightGrid(double x_min, double x_max, double y_min, double y_max, double resolution,
-                          double z0 = 0.0);
+HeightGrid makeHeightGrid(double x_min, double x_max, double y_min, double y_max, double resolution, double z0 = 0.0);
 
 /// The deposition model's parameters (Table 1 and calibrated values), SI units.
 struct DepositionParams {
@@ -109,7 +108,7 @@ class DepositionTwin {
   /// Volume deposited since construction or reset (m^3).
   double depositedVolume() const { return deposited_; }  // m^3 since construction / reset
   /// Time of the last deposit or idle (s).
-  double time() const { return time_; }                  // s, time of the last deposit / idle
+  double time() const { return time_; }  // s, time of the last deposit / idle
   /// Starts again from an initial map (heat and flow state cleared).
   void reset(HeightGrid initial);
 
@@ -127,13 +126,13 @@ class DepositionTwin {
   // Heat index on a coarse grid (cells of heat_radius / 2), decayed lazily.
   double heat_cell_ = 0.001;
   int heat_w_ = 0, heat_h_ = 0;
-  std::vector<double> heat_;       // s of exposure, valid at heat_stamp_
-  std::vector<double> heat_stamp_; // s
+  std::vector<double> heat_;        // s of exposure, valid at heat_stamp_
+  std::vector<double> heat_stamp_;  // s
   // Flow fluctuation (Ornstein-Uhlenbeck), seeded.
   std::mt19937 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   double flow_state_ = 0.0;
-  std::vector<float> kernel_w_;    // scratch
+  std::vector<float> kernel_w_;          // scratch
   std::vector<std::size_t> pool_cells_;  // scratch
 };
 
@@ -149,9 +148,9 @@ double absoluteVolumeError(const HeightGrid& map, const NominalSurface& nominal)
 /// Robot motion with fine points at both ends of every laser-on segment (ABB "fine" zones):
 /// trapezoidal speed profile and a settling dwell with the laser on at each fine point.
 struct MotionProfile {
-  double acceleration = 0.5;     // m/s^2, effective path acceleration/deceleration (calibrated)
-  double fine_point_dwell = 0.025; // s (calibrated), dwell with the laser on at each end of a laser-on segment
-  double travel_speed = 0.05;    // m/s, laser-off moves (used for time only)
+  double acceleration = 0.5;        // m/s^2, effective path acceleration/deceleration (calibrated)
+  double fine_point_dwell = 0.025;  // s (calibrated), dwell with the laser on at each end of a laser-on segment
+  double travel_speed = 0.05;       // m/s, laser-off moves (used for time only)
 };
 
 /// Deposits one tool path on the twin starting at time t (s); returns the end time (s).
@@ -163,12 +162,12 @@ double executeToolPath(DepositionTwin& twin, const ToolPath& path, const MotionP
 struct OpenLoopBuild {
   PolygonWithHoles section = makeRectangle(0.0, 0.0, 0.030, 0.030);  // m, workpiece frame
   int layers = 32;
-  double layer_height = 0.0005;  // m (Table 1)
-  double print_speed = 0.02;     // m/s (Table 1)
+  double layer_height = 0.0005;          // m (Table 1)
+  double print_speed = 0.02;             // m/s (Table 1)
   ZigzagParams zigzag{0.001, 1.0, 150};  // hatch 1 mm (Table 1), lines along ~y
-  double margin = 0.005;         // m, substrate beyond the section on each side in the map
-  double resolution = 1e-4;      // m, height-map cell
-  double inter_layer_time = 5.0; // s, laser off between layers (heat decays)
+  double margin = 0.005;                 // m, substrate beyond the section on each side in the map
+  double resolution = 1e-4;              // m, height-map cell
+  double inter_layer_time = 5.0;         // s, laser off between layers (heat decays)
 };
 
 /// The open-loop build's final map, volume error and times.

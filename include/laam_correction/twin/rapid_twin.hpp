@@ -10,21 +10,21 @@
 #include <string>
 #include <vector>
 
-#include "laam_correction/twin/deposition_twin.hpp"
 #include "laam_correction/abb/rapid/rapid_interpreter.hpp"
 #include "laam_correction/abb/rapid/rapid_writer.hpp"
 #include "laam_correction/planner/toolpath.hpp"
+#include "laam_correction/twin/deposition_twin.hpp"
 
 namespace laam {
 
 /// How the offline twin moves through RAPID: the program's options and the controller model.
 struct RapidMotion {
-  RapidPrintOptions program;     // tool, work object, speeds, zone (the cell: config/bridge.yaml)
-  rapid::MotionConfig controller;  // the emulator's motion model (cell.launch: 0.5 m/s^2, 25 ms settle)
-  double sample_period = 0.02;   // s, TCP samples for the twin (the cell: one per EGM message, 50 Hz)
+  RapidPrintOptions program;         // tool, work object, speeds, zone (the cell: config/bridge.yaml)
+  rapid::MotionConfig controller;    // the emulator's motion model (cell.launch: 0.5 m/s^2, 25 ms settle)
+  double sample_period = 0.02;       // s, TCP samples for the twin (the cell: one per EGM message, 50 Hz)
   double max_program_time = 3600.0;  // s of controller time; a program running longer is an error
   /// The simulated cell's values (cell.launch, config/bridge.yaml).
-  RapidMotion();                 // the simulated cell's values (cell.launch, config/bridge.yaml)
+  RapidMotion();  // the simulated cell's values (cell.launch, config/bridge.yaml)
 };
 
 /// The digital outputs the print program uses (laser, then process outputs).

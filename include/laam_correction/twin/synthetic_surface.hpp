@@ -12,9 +12,9 @@ namespace laam {
 
 /// A Gaussian bulge (height > 0) or dent (< 0) on the synthetic surface, m.
 struct Bump {
-  double x = 0, y = 0;    // m, centre
-  double height = 0;      // m, positive: bulge, negative: dent
-  double sigma = 0.002;   // m, Gaussian radius
+  double x = 0, y = 0;   // m, centre
+  double height = 0;     // m, positive: bulge, negative: dent
+  double sigma = 0.002;  // m, Gaussian radius
 };
 
 /// A synthetic part top: size, saddle, bumps, sampling and noise (m).
@@ -23,8 +23,8 @@ struct SyntheticSurfaceParams {
   double base_z = 0.0;                    // m, nominal surface height
   double saddle = 0.0;                    // m, corner rise of z = saddle * (u^2 + v^2)/2, u,v in [-1,1]
   std::vector<Bump> bumps;
-  double noise_sigma = 0.000004;          // m, sensor noise (4 um reference resolution)
-  int points_x = 300, points_y = 300;     // grid of samples (jittered)
+  double noise_sigma = 0.000004;       // m, sensor noise (4 um reference resolution)
+  int points_x = 300, points_y = 300;  // grid of samples (jittered)
   std::uint32_t seed = 1;
 };
 

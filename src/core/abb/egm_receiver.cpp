@@ -18,8 +18,7 @@ namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
 
-std::vector<double> degreesToRadians(const google::protobuf::RepeatedField<double>& degrees,
-                                     const char* what) {
+std::vector<double> degreesToRadians(const google::protobuf::RepeatedField<double>& degrees, const char* what) {
   std::vector<double> out;
   out.reserve(degrees.size());
   for (double d : degrees) {
@@ -48,8 +47,7 @@ EgmState parseEgmRobot(const std::string& datagram) {
   const auto& fb = robot.feedback();
   s.joints = degreesToRadians(fb.joints().joints(), "robot joint");
   if (s.joints.size() != 6) {
-    throw std::invalid_argument("EGM: feedBack.joints has " + std::to_string(s.joints.size()) +
-                                " values, expected 6");
+    throw std::invalid_argument("EGM: feedBack.joints has " + std::to_string(s.joints.size()) + " values, expected 6");
   }
   if (fb.has_externaljoints()) {
     s.external_joints = degreesToRadians(fb.externaljoints().joints(), "external joint");
@@ -71,10 +69,9 @@ EgmState parseEgmRobot(const std::string& datagram) {
       s.orientation[3] = fb.cartesian().orient().u3();
     }
   }
-  s.motors_on = robot.has_motorstate() &&
-                robot.motorstate().state() == abb::egm::EgmMotorState::MOTORS_ON;
-  s.rapid_running = robot.has_rapidexecstate() &&
-                    robot.rapidexecstate().state() == abb::egm::EgmRapidCtrlExecState::RAPID_RUNNING;
+  s.motors_on = robot.has_motorstate() && robot.motorstate().state() == abb::egm::EgmMotorState::MOTORS_ON;
+  s.rapid_running =
+      robot.has_rapidexecstate() && robot.rapidexecstate().state() == abb::egm::EgmRapidCtrlExecState::RAPID_RUNNING;
   if (robot.has_testsignals())
     for (double v : robot.testsignals().signals()) s.test_signals.push_back(v);
   return s;
@@ -96,8 +93,7 @@ EgmReceiver::EgmReceiver(int port, const std::string& bind_address) {
   if (::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) {
     const std::string why = std::strerror(errno);
     ::close(fd_);
-    throw std::runtime_error("EGM: cannot bind UDP " + bind_address + ":" + std::to_string(port) +
-                             ": " + why);
+    throw std::runtime_error("EGM: cannot bind UDP " + bind_address + ":" + std::to_string(port) + ": " + why);
   }
   socklen_t len = sizeof(addr);
   ::getsockname(fd_, reinterpret_cast<sockaddr*>(&addr), &len);
@@ -109,12 +105,12 @@ EgmReceiver::~EgmReceiver() {
 }
 
 std::optional<EgmState> EgmReceiver::receive(double wait) {
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::microseconds(static_cast<long long>(std::max(0.0, wait) * 1e6));
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::microseconds(static_cast<long long>(std::max(0.0, wait) * 1e6));
   char buffer[65536];
   for (;;) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-        deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     pollfd p{fd_, POLLIN, 0};
     const int ready = ::poll(&p, 1, static_cast<int>(std::max<long long>(0, left.count())));
     if (ready < 0 && errno == EINTR) continue;
@@ -137,8 +133,8 @@ std::optional<EgmState> EgmReceiver::receive(double wait) {
 }
 
 bool EgmReceiver::streamAlive(double timeout) const {
-  return last_valid_ && std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                                      *last_valid_).count() <= timeout;
+  return last_valid_ &&
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - *last_valid_).count() <= timeout;
 }
 
 }  // namespace laam

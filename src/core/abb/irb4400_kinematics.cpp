@@ -38,7 +38,10 @@ double closestMultiple(double a, double target, double lo, double hi) {
     const double c = base + 2.0 * kPi * k;
     if (c < lo - 1e-9 || c > hi + 1e-9) continue;
     const double d = std::abs(c - target);
-    if (d < best_d) { best_d = d; best = c; }
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
   }
   return best;
 }
@@ -82,8 +85,7 @@ std::vector<Irb4400Joints> irb4400InverseAll(const Eigen::Isometry3d& tool0) {
   for (int front = 0; front < 2; ++front) {
     // Axis 1 on a vertical line through the base has no unique value: keep it 0.
     const double q1 = rho < 1e-12 ? (front ? kPi : 0.0)
-                                  : (front ? wrapPi(std::atan2(pw.y(), pw.x()) + kPi)
-                                           : std::atan2(pw.y(), pw.x()));
+                                  : (front ? wrapPi(std::atan2(pw.y(), pw.x()) + kPi) : std::atan2(pw.y(), pw.x()));
     const double radial = front ? -rho : rho;
     const double a = radial - kShoulderX;
     const double b = pw.z() - kShoulderZ;
@@ -102,7 +104,7 @@ std::vector<Irb4400Joints> irb4400InverseAll(const Eigen::Isometry3d& tool0) {
       for (int flip = 0; flip < 2; ++flip) {
         Irb4400Joints q{q1, q2, q3, 0, 0, 0};
         if (s5 < 1e-9) {
-          if (flip) continue;  // singular: one representative, axis 6 takes the roll
+          if (flip) continue;              // singular: one representative, axis 6 takes the roll
           q[4] = m(0, 0) > 0 ? 0.0 : kPi;  // kPi is outside +-120 deg and gets filtered later
           q[3] = 0.0;
           q[5] = m(0, 0) > 0 ? std::atan2(m(2, 1), m(1, 1)) : std::atan2(-m(2, 1), m(1, 1));
@@ -129,8 +131,8 @@ bool irb4400WithinLimits(const Irb4400Joints& q, std::string* why, double tolera
     if (!std::isfinite(q[i]) || q[i] < lo[i] - tolerance || q[i] > hi[i] + tolerance) {
       if (why) {
         std::ostringstream s;
-        s << "axis " << (i + 1) << " at " << q[i] / kDeg << " deg is outside [" << lo[i] / kDeg << ", "
-          << hi[i] / kDeg << "] deg";
+        s << "axis " << (i + 1) << " at " << q[i] / kDeg << " deg is outside [" << lo[i] / kDeg << ", " << hi[i] / kDeg
+          << "] deg";
         *why = s.str();
       }
       return false;

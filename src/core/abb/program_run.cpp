@@ -133,7 +133,8 @@ ProgramOutcome ProgramRunner::runJob(const ProgramJob& job) {
       const bool scan = watch_scan && rws_.digitalSignal(options_.scan_options.scan_trigger_output);
       std::lock_guard<std::mutex> lock(mutex_);
       const bool egm_owned = options_.laser_state_from_egm;  // the EGM loop owns laser_on and scan_trigger
-      changed = state_.execution_state != exec || (!egm_owned && (state_.laser_on != laser || state_.scan_trigger != scan));
+      changed =
+          state_.execution_state != exec || (!egm_owned && (state_.laser_on != laser || state_.scan_trigger != scan));
       state_.execution_state = exec;
       if (!egm_owned) {
         state_.laser_on = laser;
@@ -173,8 +174,8 @@ ProgramOutcome ProgramRunner::runJob(const ProgramJob& job) {
     }
     std::string off_error;
     out.laser_off = laserOff(&off_error);
-    outcome = (error.empty() ? "program " + program + " finished" : "program " + program +
-                                                                      " stopped by the controller: " + error) +
+    outcome = (error.empty() ? "program " + program + " finished"
+                             : "program " + program + " stopped by the controller: " + error) +
               ", laser off " + (out.laser_off ? "confirmed" : "NOT confirmed (" + off_error + ")");
     if (!error.empty()) fault = error;
     out.finished = error.empty();
@@ -193,8 +194,7 @@ ProgramOutcome ProgramRunner::runJob(const ProgramJob& job) {
 
 bool ProgramRunner::laserOff(std::string* error) {
   bool ok = true;
-  for (const std::string& signal :
-       {options_.print_options.laser_output, options_.scan_options.scan_trigger_output}) {
+  for (const std::string& signal : {options_.print_options.laser_output, options_.scan_options.scan_trigger_output}) {
     try {
       rws_.setDigitalSignal(signal, false);
     } catch (const std::exception& e) {
@@ -214,9 +214,9 @@ bool ProgramRunner::laserOff(std::string* error) {
 std::string ProgramRunner::safeStop(const std::string& why, bool* laser_off_confirmed) {
   // Laser first (the beam is the hazard), then the program, then the laser again: a path
   // trigger may have fired between the first switch-off and the stop.
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(options_.fault_retry_time));
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                             std::chrono::duration<double>(options_.fault_retry_time));
   bool stopped = false, confirmed = false, laser_off = false;  // stop accepted / state stopped
   std::string error;
   for (int attempt = 0;; ++attempt) {
@@ -258,8 +258,8 @@ std::string ProgramRunner::safeStop(const std::string& why, bool* laser_off_conf
     if ((confirmed && laser_off) || std::chrono::steady_clock::now() >= deadline) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(stopped ? 50 : 200));
   }
-  std::string result = why + ": program " + (confirmed ? "stopped" : "NOT confirmed stopped") +
-                       ", laser off " + (laser_off ? "confirmed" : "NOT confirmed");
+  std::string result = why + ": program " + (confirmed ? "stopped" : "NOT confirmed stopped") + ", laser off " +
+                       (laser_off ? "confirmed" : "NOT confirmed");
   if (!(confirmed && laser_off)) result += " (" + error + ")";
   if (laser_off_confirmed) *laser_off_confirmed = laser_off;
   return result;

@@ -135,16 +135,16 @@ void ProgramRunner::egmLoop() {
 
 // ---------------------------------------------------------------------------------------------
 
-std::string ProgramRunner::prepare(const ToolPath& path, const std::string& kind,
-                                   const std::string& frame_id, ProgramJob* job) const {
+std::string ProgramRunner::prepare(const ToolPath& path, const std::string& kind, const std::string& frame_id,
+                                   ProgramJob* job) const {
   if (!frame_id.empty() && frame_id != "workpiece") return "frame '" + frame_id + "' is not 'workpiece'";
   job->kind = kind;
   const bool scan = kind == "scan";
   if (!scan && kind != "nominal" && kind != "correction") return "kind must be nominal, correction or scan";
   const auto& print = options_.print_options;
   const auto& limits = options_.limits;
-  ValidationResult r = scan ? validateScanPath(path, options_.scan_options.scan_speed, limits)
-                            : validatePrintPath(path, limits);
+  ValidationResult r =
+      scan ? validateScanPath(path, options_.scan_options.scan_speed, limits) : validatePrintPath(path, limits);
   if (r) r = validateApproachRetract(path, print.approach_height, print.retract_height, limits);
   if (!r) return r.reason;
   try {
@@ -205,8 +205,8 @@ bool ProgramRunner::stop(std::string* message) {
     lock.unlock();
     std::string error;
     const bool ok = laserOff(&error);
-    *message = "pending program cancelled before start; laser output " +
-               std::string(ok ? "off" : "off failed: " + error);
+    *message =
+        "pending program cancelled before start; laser output " + std::string(ok ? "off" : "off failed: " + error);
     event(*message, !ok);
     if (job && callbacks_.job_dropped) callbacks_.job_dropped(*job, "stop requested: " + *message, ok);
     return ok;

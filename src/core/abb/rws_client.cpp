@@ -36,8 +36,9 @@ void checkName(const std::string& what, const std::string& name, bool allow_slas
   if (name.empty()) throw std::invalid_argument("RWS: empty " + what);
   for (unsigned char c : name) {
     const bool ok = std::isalnum(c) || c == '_' || c == '.' || c == '-' || (allow_slash && c == '/');
-    if (!ok) throw std::invalid_argument("RWS: " + what + " '" + name + "' contains '" +
-                                         std::string(1, static_cast<char>(c)) + "'");
+    if (!ok)
+      throw std::invalid_argument("RWS: " + what + " '" + name + "' contains '" + std::string(1, static_cast<char>(c)) +
+                                  "'");
   }
 }
 
@@ -53,11 +54,9 @@ std::string withJson(const std::string& resource) {
 
 }  // namespace
 
-RwsError::RwsError(const std::string& method, const std::string& resource, long http_status,
-                   const std::string& detail)
+RwsError::RwsError(const std::string& method, const std::string& resource, long http_status, const std::string& detail)
     : std::runtime_error("RWS " + method + " " + resource + " failed: " +
-                         (http_status == 0 ? std::string("no HTTP reply")
-                                           : "HTTP " + std::to_string(http_status)) +
+                         (http_status == 0 ? std::string("no HTTP reply") : "HTTP " + std::to_string(http_status)) +
                          (detail.empty() ? std::string() : " (" + detail + ")")),
       http_status_(http_status),
       detail_(detail) {}
@@ -85,8 +84,7 @@ void RwsClient::configure() {
   curl_easy_setopt(curl, CURLOPT_USERNAME, options_.user.c_str());
   curl_easy_setopt(curl, CURLOPT_PASSWORD, options_.password.c_str());
   curl_easy_setopt(curl, CURLOPT_NOSIGNAL, 1L);  // timeouts without SIGALRM (threads)
-  curl_easy_setopt(curl, CURLOPT_CONNECTTIMEOUT_MS,
-                   static_cast<long>(options_.connect_timeout * 1000.0));
+  curl_easy_setopt(curl, CURLOPT_CONNECTTIMEOUT_MS, static_cast<long>(options_.connect_timeout * 1000.0));
   curl_easy_setopt(curl, CURLOPT_TIMEOUT_MS, static_cast<long>(options_.request_timeout * 1000.0));
   curl_easy_setopt(curl, CURLOPT_WRITEFUNCTION, appendToString);
   curl_easy_setopt(curl, CURLOPT_TCP_KEEPALIVE, 1L);
@@ -101,8 +99,8 @@ RwsClient::~RwsClient() {
   curl_easy_cleanup(static_cast<CURL*>(curl_));
 }
 
-RwsResponse RwsClient::request(const std::string& method, const std::string& resource,
-                               const std::string& form_body, const std::vector<long>& accepted) {
+RwsResponse RwsClient::request(const std::string& method, const std::string& resource, const std::string& form_body,
+                               const std::vector<long>& accepted) {
   std::lock_guard<std::mutex> lock(mutex_);
   try {
     return perform(method, resource, form_body, accepted);
@@ -118,8 +116,8 @@ RwsResponse RwsClient::request(const std::string& method, const std::string& res
   return perform(method, resource, form_body, accepted);
 }
 
-RwsResponse RwsClient::perform(const std::string& method, const std::string& resource,
-                               const std::string& form_body, const std::vector<long>& accepted) {
+RwsResponse RwsClient::perform(const std::string& method, const std::string& resource, const std::string& form_body,
+                               const std::vector<long>& accepted) {
   CURL* curl = static_cast<CURL*>(curl_);
   const std::string url = "http://" + options_.host + ":" + std::to_string(options_.port) + resource;
   RwsResponse response;
@@ -166,8 +164,7 @@ RwsResponse RwsClient::perform(const std::string& method, const std::string& res
   return response;
 }
 
-std::string RwsClient::replyField(const std::string& body, const std::string& name,
-                                  std::size_t index) {
+std::string RwsClient::replyField(const std::string& body, const std::string& name, std::size_t index) {
   const auto json = nlohmann::json::parse(body, nullptr, /*allow_exceptions=*/false);
   if (!json.is_discarded()) {
     const auto embedded = json.find("_embedded");
@@ -185,8 +182,7 @@ std::string RwsClient::replyField(const std::string& body, const std::string& na
   // XHTML: <span class="name">value</span> (also li/div); the value has no markup inside.
   const std::regex pattern("class=\"" + name + "\"[^>]*>([^<]*)<");
   std::size_t seen = 0;
-  for (auto it = std::sregex_iterator(body.begin(), body.end(), pattern); it != std::sregex_iterator();
-       ++it) {
+  for (auto it = std::sregex_iterator(body.begin(), body.end(), pattern); it != std::sregex_iterator(); ++it) {
     if (seen++ == index) return trim((*it)[1].str());
   }
   return {};
@@ -199,8 +195,8 @@ std::string RwsClient::errorText(const std::string& body) {
     if (status != json.end() && status->is_object()) {
       std::string text;
       if (status->contains("msg")) text = jsonValueText((*status)["msg"]);
-      if (status->contains("code")) text += (text.empty() ? "" : ", ") + std::string("code ") +
-                                            jsonValueText((*status)["code"]);
+      if (status->contains("code"))
+        text += (text.empty() ? "" : ", ") + std::string("code ") + jsonValueText((*status)["code"]);
       if (!text.empty()) return text;
     }
   }
@@ -240,8 +236,7 @@ void RwsClient::deleteFile(const std::string& name) {
 void RwsClient::mastership(const std::string& action) {
   if (!options_.mastership_domain.empty() && !mastership_all_domains_) {
     try {
-      request("POST", "/rw/mastership/" + options_.mastership_domain + "?action=" + action, {},
-              {200, 204});
+      request("POST", "/rw/mastership/" + options_.mastership_domain + "?action=" + action, {}, {200, 204});
       return;
     } catch (const RwsError& e) {
       if (e.httpStatus() != 404) throw;
@@ -263,13 +258,10 @@ void RwsClient::loadModule(const std::string& file_name, bool replace) {
 
 void RwsClient::unloadModule(const std::string& module_name) {
   checkName("module name", module_name, false);
-  request("POST", "/rw/rapid/tasks/" + options_.task + "?action=unloadmod", "module=" + module_name,
-          {200, 204});
+  request("POST", "/rw/rapid/tasks/" + options_.task + "?action=unloadmod", "module=" + module_name, {200, 204});
 }
 
-void RwsClient::resetProgramPointer() {
-  request("POST", "/rw/rapid/execution?action=resetpp", {}, {200, 204});
-}
+void RwsClient::resetProgramPointer() { request("POST", "/rw/rapid/execution?action=resetpp", {}, {200, 204}); }
 
 void RwsClient::start() {
   request("POST", "/rw/rapid/execution?action=start",
@@ -289,14 +281,13 @@ bool RwsClient::digitalSignal(const std::string& signal) {
   const std::string value = readField("/rw/iosystem/signals/" + signal, "lvalue");
   if (value == "1") return true;
   if (value == "0") return false;
-  throw RwsError("GET", "/rw/iosystem/signals/" + signal, 200,
-                 "lvalue '" + value + "' is not a digital value");
+  throw RwsError("GET", "/rw/iosystem/signals/" + signal, 200, "lvalue '" + value + "' is not a digital value");
 }
 
 void RwsClient::setDigitalSignal(const std::string& signal, bool value) {
   checkName("signal", signal, true);
-  request("POST", "/rw/iosystem/signals/" + signal + "?action=set",
-          std::string("lvalue=") + (value ? "1" : "0"), {200, 204});
+  request("POST", "/rw/iosystem/signals/" + signal + "?action=set", std::string("lvalue=") + (value ? "1" : "0"),
+          {200, 204});
 }
 
 std::string RwsClient::controllerState() { return readField("/rw/panel/ctrlstate", "ctrlstate"); }

@@ -20,7 +20,9 @@ struct Rotation {
   Rotation(double angle, const Point2& centre_) : centre(centre_) {
     c = std::cos(angle);
     s = std::sin(angle);
-    auto snap = [](double v) { return std::abs(v) < 1e-15 ? 0.0 : (std::abs(std::abs(v) - 1) < 1e-15 ? std::copysign(1.0, v) : v); };
+    auto snap = [](double v) {
+      return std::abs(v) < 1e-15 ? 0.0 : (std::abs(std::abs(v) - 1) < 1e-15 ? std::copysign(1.0, v) : v);
+    };
     c = snap(c);
     s = snap(s);
   }

@@ -69,7 +69,7 @@ TriangleSoup extrudeSection(const PolygonWithHoles& section_in, double z0, doubl
     for (const auto& v : r->vertices) m.points.emplace_back(top_scale * v.x(), top_scale * v.y(), z1);
 
   for (const auto& t : capTriangles(s)) {
-    m.triangles.push_back({t[0], t[2], t[1]});            // bottom: seen from below
+    m.triangles.push_back({t[0], t[2], t[1]});              // bottom: seen from below
     m.triangles.push_back({t[0] + n, t[1] + n, t[2] + n});  // top
   }
   // Walls: with the outer ring CCW and holes CW the solid is on the left of every edge, so
@@ -100,7 +100,8 @@ TriangleSoup holedBlockMesh(double sx, double sy, double sz, double hx, double h
 }
 
 PolygonWithHoles lSection(double sx, double sy, double cx, double cy) {
-  if (!(cx > 0 && cx < sx && cy > 0 && cy < sy)) throw std::invalid_argument("L cut-out must be smaller than the block");
+  if (!(cx > 0 && cx < sx && cy > 0 && cy < sy))
+    throw std::invalid_argument("L cut-out must be smaller than the block");
   const double x0 = -sx / 2, x1 = sx / 2, y0 = -sy / 2, y1 = sy / 2;
   PolygonWithHoles s;
   s.outer.vertices = {{x0, y0}, {x1, y0}, {x1, y1 - cy}, {x1 - cx, y1 - cy}, {x1 - cx, y1}, {x0, y1}};

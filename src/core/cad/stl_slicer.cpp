@@ -221,8 +221,8 @@ TriangleSoup readStl(const std::string& path, double unit_scale, StlFormat* dete
     }
   } else {
     std::ostringstream m;
-    m << path << ": not an STL file: it does not start with 'solid' (ASCII), and as binary its "
-      << data.size() << " bytes do not match the " << (data.size() >= 84 ? std::to_string(expected) : std::string("84+"))
+    m << path << ": not an STL file: it does not start with 'solid' (ASCII), and as binary its " << data.size()
+      << " bytes do not match the " << (data.size() >= 84 ? std::to_string(expected) : std::string("84+"))
       << " bytes the triangle count at byte 80 needs (truncated or not STL)";
     throw StlError(m.str());
   }
@@ -242,7 +242,8 @@ void writeStl(const std::string& path, const TriangleSoup& soup, StlFormat forma
   };
   for (const auto& t : soup.triangles)
     for (std::size_t i : t)
-      if (i >= soup.points.size()) throw StlError("triangle refers to point " + std::to_string(i) + " which does not exist");
+      if (i >= soup.points.size())
+        throw StlError("triangle refers to point " + std::to_string(i) + " which does not exist");
   if (format == StlFormat::Binary) {
     char h[80] = {};
     std::memcpy(h, header.data(), std::min<std::size_t>(80, header.size()));
@@ -297,7 +298,8 @@ PartMesh::PartMesh(const TriangleSoup& soup) : impl_(std::make_unique<Impl>()) {
   PMP::repair_polygon_soup(pts, polys);
   if (polys.empty()) throw StlError("the mesh has only degenerate triangles");
   if (!PMP::orient_polygon_soup(pts, polys))
-    throw StlError("the mesh is not a manifold (an edge is shared by more than two triangles or a vertex joins separate fans)");
+    throw StlError(
+        "the mesh is not a manifold (an edge is shared by more than two triangles or a vertex joins separate fans)");
   Mesh& mesh = impl_->mesh;
   PMP::polygon_soup_to_polygon_mesh(pts, polys, mesh);
   if (!CGAL::is_triangle_mesh(mesh)) throw StlError("the mesh is not a triangle mesh");
@@ -354,8 +356,7 @@ std::vector<PolygonWithHoles> PartMesh::slice(double z, const SliceOptions& o) c
   auto it = std::lower_bound(lv.begin(), lv.end(), z);
   std::size_t near = lv.size();
   if (it != lv.end() && *it - z <= o.snap_tolerance) near = static_cast<std::size_t>(it - lv.begin());
-  if (it != lv.begin() && z - *(it - 1) <= o.snap_tolerance &&
-      (near == lv.size() || z - *(it - 1) < *it - z))
+  if (it != lv.begin() && z - *(it - 1) <= o.snap_tolerance && (near == lv.size() || z - *(it - 1) < *it - z))
     near = static_cast<std::size_t>(it - lv.begin()) - 1;
   if (near < lv.size()) {
     const bool up = o.side == SliceSide::Above;

@@ -6,8 +6,7 @@
 
 namespace laam {
 
-CycleUpdate nextCycle(int cycle, double cycle_height, double actual_height, double layer_height,
-                      double total_height) {
+CycleUpdate nextCycle(int cycle, double cycle_height, double actual_height, double layer_height, double total_height) {
   if (!(layer_height > 0.0)) throw std::invalid_argument("layer height h must be > 0 m");
   if (!(cycle_height > 0.0)) throw std::invalid_argument("cycle height H_n must be > 0 m");
   if (cycle < 1) throw std::invalid_argument("cycle index i starts at 1");

@@ -45,17 +45,16 @@ PreparedBuild prepareBuild(const BuildGoal& goal, const CellBuildConfig& config,
   spec.final_peaks_below_top = strategy.final_peaks_below_top;
   if (spec.nominal.hatch_angles_rad.empty() || spec.nominal.track_stride < 1 || spec.correction_rounds < 1 ||
       !(spec.nominal.edge_inset >= 0.0 && spec.nominal.edge_inset < 0.005))
-    throw BuildGoalError("bad build strategy parameters: hatch_angles empty, nominal_track_stride or correction_rounds < 1, "
-                         "or nominal_edge_inset outside [0, 0.005) m");
+    throw BuildGoalError(
+        "bad build strategy parameters: hatch_angles empty, nominal_track_stride or correction_rounds < 1, "
+        "or nominal_edge_inset outside [0, 0.005) m");
 
   BuildInfo& info = b.info;
   info.label = std::string(goal.correction ? "corrected" : "open_loop");
-  info.strategy = {{"hatch_angles_rad", spec.nominal.hatch_angles_rad},
-                   {"nominal_edge_inset_m", spec.nominal.edge_inset},
-                   {"nominal_track_stride", spec.nominal.track_stride},
-                   {"correction_rounds", spec.correction_rounds},
-                   {"final_fill_to_top", spec.final_fill_to_top},
-                   {"final_peaks_below_top", spec.final_peaks_below_top}};
+  info.strategy = {
+      {"hatch_angles_rad", spec.nominal.hatch_angles_rad}, {"nominal_edge_inset_m", spec.nominal.edge_inset},
+      {"nominal_track_stride", spec.nominal.track_stride}, {"correction_rounds", spec.correction_rounds},
+      {"final_fill_to_top", spec.final_fill_to_top},       {"final_peaks_below_top", spec.final_peaks_below_top}};
   info.strategy["planner"] = {{"region_inset_m", strategy.planner.region_inset},
                               {"end_trim_m", strategy.planner.end_trim},
                               {"track_stride", strategy.planner.track_stride},

@@ -25,10 +25,9 @@ void makeDirs(const std::string& path) {
     }
     if (i < path.size()) cur += path[i];
   }
-  struct stat st{};
+  struct stat st {};
   if (::stat(path.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) throw std::runtime_error(path + " is not a folder");
 }
-
 
 nlohmann::json orNull(std::optional<double> v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
@@ -153,7 +152,8 @@ void BuildRecord::writeCycle(const CycleRecord& rec, double nominal_top, std::op
 }
 
 void BuildRecord::writeSummary(bool success, const std::string& message, const BuildOutcome& outcome,
-                               double target_height, std::optional<double> volume_error, const nlohmann::json& section) {
+                               double target_height, std::optional<double> volume_error,
+                               const nlohmann::json& section) {
   const nlohmann::json j = {{"units", {{"length", "m"}, {"volume", "m^3"}, {"time", "s"}}},
                             {"success", success},
                             {"message", message},

@@ -9,13 +9,20 @@
 namespace laam {
 const char* buildStepName(BuildStep step) {
   switch (step) {
-    case BuildStep::Deposit: return "deposit";
-    case BuildStep::Scan: return "scan";
-    case BuildStep::Plan: return "plan";
-    case BuildStep::Correct: return "correct";
-    case BuildStep::Measure: return "measure";
-    case BuildStep::Update: return "update";
-    case BuildStep::Done: return "done";
+    case BuildStep::Deposit:
+      return "deposit";
+    case BuildStep::Scan:
+      return "scan";
+    case BuildStep::Plan:
+      return "plan";
+    case BuildStep::Correct:
+      return "correct";
+    case BuildStep::Measure:
+      return "measure";
+    case BuildStep::Update:
+      return "update";
+    case BuildStep::Done:
+      return "done";
   }
   return "unknown";
 }
@@ -25,8 +32,8 @@ CorrectionPlan CellBackend::plan(const Cloud& scan, const PolygonWithHoles& sect
   return planCorrection(scan, section, params);
 }
 
-SurfaceStats measureSurface(const Cloud& scan, const std::vector<PolygonWithHoles>& section,
-                            const FilterParams& filter, double edge_margin) {
+SurfaceStats measureSurface(const Cloud& scan, const std::vector<PolygonWithHoles>& section, const FilterParams& filter,
+                            double edge_margin) {
   Cloud::Ptr f = filterCloud(scan, filter);
   SurfaceStats s;
   s.min = std::numeric_limits<double>::infinity();
@@ -59,8 +66,8 @@ BuildOutcome runBuild(const BuildSpec& spec, CellBackend& cell, const BuildObser
   const double h = spec.layer_height;
   const int per_cycle = static_cast<int>(std::lround(spec.cycle_height / h));
   int n = std::min(per_cycle, static_cast<int>(std::lround(spec.total_height / h)));
-  double height = 0.0;  // m, measured top (the substrate at first)
-  int layer_index = 0;  // global nominal layer counter: sets the hatch direction
+  double height = 0.0;     // m, measured top (the substrate at first)
+  int layer_index = 0;     // global nominal layer counter: sets the hatch direction
   double peak_prev = 0.0;  // m, highest point after the previous cycle (the substrate at first)
 
   bool scan_only_cycle = false;  // a last cycle of 0 nominal layers that only scans and corrects

@@ -16,7 +16,8 @@ TwinCell::TwinCell(DepositionTwin& twin, const MotionProfile& motion, const Rapi
 }
 
 void TwinCell::execute(const ToolPath& path, const std::string&) {
-  time_ = task_ ? executeToolPathThroughRapid(twin_, *task_, path, rapid_, time_) : executeToolPath(twin_, path, motion_, time_);
+  time_ = task_ ? executeToolPathThroughRapid(twin_, *task_, path, rapid_, time_)
+                : executeToolPath(twin_, path, motion_, time_);
   // The robot returns to the start between layers: the laser is off for a while and heat
   // decays (the twin's calibration assumes the same pause, OpenLoopBuild::inter_layer_time).
   time_ += inter_layer_time;
@@ -36,9 +37,12 @@ Cloud::Ptr TwinCell::scan(int cycle, const std::string& what) {
 
 const char* experimentBuildName(ExperimentBuild build) {
   switch (build) {
-    case ExperimentBuild::OpenLoop: return "open loop";
-    case ExperimentBuild::PaperCorrection: return "paper corr.";
-    case ExperimentBuild::Strategy: break;
+    case ExperimentBuild::OpenLoop:
+      return "open loop";
+    case ExperimentBuild::PaperCorrection:
+      return "paper corr.";
+    case ExperimentBuild::Strategy:
+      break;
   }
   return "strategy";
 }

@@ -24,7 +24,7 @@ struct Candidate {
   double length;
   int lo, hi;  // vertex indices of the edge: deterministic tie-break
   Face face;
-  int index;   // edge opposite face->vertex(index)
+  int index;                                  // edge opposite face->vertex(index)
   bool operator<(const Candidate& o) const {  // max-heap: longest first
     return std::tie(length, lo, hi) < std::tie(o.length, o.lo, o.hi);
   }
@@ -40,9 +40,8 @@ ConcaveHull concaveHull(const std::vector<Point2>& input, double delta) {
   pts.reserve(input.size());
   for (const auto& p : input)
     if (std::isfinite(p.x()) && std::isfinite(p.y())) pts.push_back(p);
-  std::sort(pts.begin(), pts.end(), [](const Point2& a, const Point2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
+  std::sort(pts.begin(), pts.end(),
+            [](const Point2& a, const Point2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
   pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
   if (pts.size() < 3) {
     result.status = HullStatus::TooFewPoints;

@@ -13,7 +13,9 @@ struct PointAdaptor {
   std::size_t kdtree_get_point_count() const { return pts.size(); }
   double kdtree_get_pt(std::size_t i, std::size_t d) const { return pts[i][d]; }
   template <class Box>
-  bool kdtree_get_bbox(Box&) const { return false; }  // let nanoflann compute it
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }  // let nanoflann compute it
 };
 
 }  // namespace
@@ -21,8 +23,7 @@ struct PointAdaptor {
 std::vector<int> DbscanResult::members(int cluster, bool core_only) const {
   std::vector<int> idx;
   for (std::size_t i = 0; i < labels.size(); ++i)
-    if (labels[i] == cluster && (!core_only || kinds[i] == PointKind::Core))
-      idx.push_back(static_cast<int>(i));
+    if (labels[i] == cluster && (!core_only || kinds[i] == PointKind::Core)) idx.push_back(static_cast<int>(i));
   return idx;
 }
 
@@ -38,7 +39,8 @@ DbscanResult dbscan(const std::vector<Point2>& points, const DbscanParams& param
   // nanoflann's 2D KD-tree: 2-3x faster than PCL's FLANN wrapper for these fixed-radius
   // queries, which dominate a correction layer (docs/benchmarks.md).
   const PointAdaptor adaptor{points};
-  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointAdaptor>, PointAdaptor, 2, int>;
+  using Tree =
+      nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointAdaptor>, PointAdaptor, 2, int>;
   Tree tree(2, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
 
@@ -70,8 +72,10 @@ DbscanResult dbscan(const std::vector<Point2>& points, const DbscanParams& param
       for (int q : nbrs[p]) {
         if (r.labels[q] != DbscanResult::kNoise) continue;
         r.labels[q] = id;
-        if (r.kinds[q] == PointKind::Core) stack.push_back(q);
-        else r.kinds[q] = PointKind::Border;
+        if (r.kinds[q] == PointKind::Core)
+          stack.push_back(q);
+        else
+          r.kinds[q] = PointKind::Border;
       }
     }
   }

@@ -4,6 +4,7 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 
+#include <sys/stat.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -13,7 +14,6 @@
 #include <fstream>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
-#include <sys/stat.h>
 
 namespace laam {
 namespace {
@@ -79,10 +79,14 @@ Cloud::Ptr loadCloud(const std::string& path, CloudFormat format, double unit_to
   if (!S_ISREG(st.st_mode)) throw IoError("not a regular file: " + path);
   if (format == CloudFormat::Auto) {
     const std::string ext = extension(path);
-    if (ext == "pcd") format = CloudFormat::Pcd;
-    else if (ext == "ply") format = CloudFormat::Ply;
-    else if (ext == "xyz" || ext == "txt" || ext == "asc") format = CloudFormat::Xyz;
-    else throw IoError("unknown cloud format for " + path + " (extension '" + ext + "'; use --format)");
+    if (ext == "pcd")
+      format = CloudFormat::Pcd;
+    else if (ext == "ply")
+      format = CloudFormat::Ply;
+    else if (ext == "xyz" || ext == "txt" || ext == "asc")
+      format = CloudFormat::Xyz;
+    else
+      throw IoError("unknown cloud format for " + path + " (extension '" + ext + "'; use --format)");
   }
   Cloud::Ptr cloud(new Cloud);
   if (format == CloudFormat::Xyz) {
@@ -151,8 +155,8 @@ Cloud::Ptr levelCloud(const Cloud& input, LevelingResult* result) {
   double zmin = std::numeric_limits<double>::infinity();
   for (const auto& p : pts) zmin = std::min(zmin, (unyaw * p).z());
 
-  Eigen::Affine3d T = Eigen::Translation3d(-centre.x(), -centre.y(), -zmin) * unyaw * tilt *
-                      Eigen::Translation3d(-mean);
+  Eigen::Affine3d T =
+      Eigen::Translation3d(-centre.x(), -centre.y(), -zmin) * unyaw * tilt * Eigen::Translation3d(-mean);
   Cloud::Ptr out(new Cloud);
   pcl::transformPointCloud(input, *out, T.matrix().cast<float>());
   if (result) {

@@ -36,9 +36,12 @@ PolygonWithHoles parsePolygonJson(const std::string& text) {
     throw IoError("polygon file needs \"unit\" and \"outer\" fields");
   const std::string unit = j["unit"].is_string() ? j["unit"].get<std::string>() : "";
   double scale = 0.0;
-  if (unit == "m") scale = 1.0;
-  else if (unit == "mm") scale = 1e-3;
-  else throw IoError("polygon file unit must be \"m\" or \"mm\"");
+  if (unit == "m")
+    scale = 1.0;
+  else if (unit == "mm")
+    scale = 1e-3;
+  else
+    throw IoError("polygon file unit must be \"m\" or \"mm\"");
   PolygonWithHoles p;
   p.outer = parseRing(j["outer"], scale, "\"outer\"");
   if (j.contains("holes")) {

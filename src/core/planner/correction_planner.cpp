@@ -1,16 +1,15 @@
 #include "laam_correction/planner/correction_planner.hpp"
 
-
 #include <algorithm>
 #include <chrono>
-#include <opencv2/imgproc.hpp>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "laam_correction/geometry/section_query.hpp"
 #include "laam_correction/planner/deposition_region.hpp"
 #include "laam_correction/planner/line_segmentation.hpp"
 #include "laam_correction/planner/reference_slice.hpp"
-#include "laam_correction/geometry/section_query.hpp"
 #include "laam_correction/planner/toolpath_assembly.hpp"
 
 namespace laam {
@@ -18,7 +17,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
-
 
 // A cluster too thin for a hull (collinear or < 3 distinct points) still marks a bulge:
 // exclude its bounding box grown by half the DBSCAN radius.
@@ -127,7 +125,8 @@ ToolPath assembleInterleaved(const ZigzagGrid& grid, const std::vector<PolygonWi
   for (int r = 0; r < stride; ++r) {
     ZigzagGrid pass;
     pass.covers_box = grid.covers_box;
-    for (std::size_t i = r; i < grid.lines.size(); i += static_cast<std::size_t>(stride)) pass.lines.push_back(grid.lines[i]);
+    for (std::size_t i = r; i < grid.lines.size(); i += static_cast<std::size_t>(stride))
+      pass.lines.push_back(grid.lines[i]);
     ToolPath part = assembleToolPath(pass, region, params);
     if (part.segments.empty()) continue;
     if (!path.segments.empty() && (path.segments.back().end - part.segments.front().start).norm() > 0.0) {
@@ -198,8 +197,8 @@ int correctionLayerCount(double delta_h, double layer_height) {
   return static_cast<int>(std::ceil(ratio * (1.0 - 1e-12))) - 1;
 }
 
-LayerPlan planLayer(const Cloud& filtered, const PolygonWithHoles& cross_section, double z_ref,
-                    int index, const PlannerParams& params, StageTimes* times) {
+LayerPlan planLayer(const Cloud& filtered, const PolygonWithHoles& cross_section, double z_ref, int index,
+                    const PlannerParams& params, StageTimes* times) {
   StageTimes local;
   StageTimes& t = times ? *times : local;
   LayerPlan layer;

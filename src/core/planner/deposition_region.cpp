@@ -60,8 +60,7 @@ EPwh toExact(const PolygonWithHoles& polygon) {
 
 void validatePolygon(const PolygonWithHoles& polygon) {
   checkRing(polygon.outer, "outer boundary");
-  for (std::size_t i = 0; i < polygon.holes.size(); ++i)
-    checkRing(polygon.holes[i], "hole " + std::to_string(i));
+  for (std::size_t i = 0; i < polygon.holes.size(); ++i) checkRing(polygon.holes[i], "hole " + std::to_string(i));
   if (!polygon.holes.empty()) {
     const EPwh pwh = toExact(polygon);
     if (!CGAL::is_valid_polygon_with_holes(pwh, EPolygonSet::Traits_2()))
@@ -77,8 +76,7 @@ PolygonWithHoles normalised(const PolygonWithHoles& polygon) {
   return out;
 }
 
-std::vector<PolygonWithHoles> depositionRegion(const PolygonWithHoles& cross_section,
-                                               const std::vector<Ring>& hulls) {
+std::vector<PolygonWithHoles> depositionRegion(const PolygonWithHoles& cross_section, const std::vector<Ring>& hulls) {
   std::vector<BulgeShape> bulges;
   for (const Ring& h : hulls) bulges.push_back({h, {}});
   return depositionRegion(cross_section, bulges);

@@ -51,8 +51,7 @@ bool strictlyInsideRegion(const Point2& p, const std::vector<PolygonWithHoles>& 
   return insideExact(exact(p), region, exactRings(region));
 }
 
-std::vector<LinePiece> segmentLine(const Point2& a, const Point2& b,
-                                   const std::vector<PolygonWithHoles>& region) {
+std::vector<LinePiece> segmentLine(const Point2& a, const Point2& b, const std::vector<PolygonWithHoles>& region) {
   std::vector<LinePiece> pieces;
   if (a == b) return pieces;
   const EPoint A = exact(a), B = exact(b);

@@ -22,8 +22,10 @@ ToolPath assembleToolPath(const ZigzagGrid& grid, const std::vector<PolygonWithH
     std::vector<LinePiece> pieces;
     for (LinePiece p : segmentLine(line.a, line.b, region)) {
       if (p.laser_on && (p.b - p.a).norm() < params.min_on_length) p.laser_on = false;
-      if (!pieces.empty() && pieces.back().laser_on == p.laser_on) pieces.back().b = p.b;
-      else pieces.push_back(p);
+      if (!pieces.empty() && pieces.back().laser_on == p.laser_on)
+        pieces.back().b = p.b;
+      else
+        pieces.push_back(p);
     }
     // Only the span from the first to the last laser-on piece is travelled on this line.
     auto first = std::find_if(pieces.begin(), pieces.end(), [](const LinePiece& p) { return p.laser_on; });

@@ -6,8 +6,7 @@
 
 namespace laam {
 
-ZigzagGrid zigzagGrid(const ZigzagParams& params, const Point2& origin, const Point2& box_min,
-                      const Point2& box_max) {
+ZigzagGrid zigzagGrid(const ZigzagParams& params, const Point2& origin, const Point2& box_min, const Point2& box_max) {
   if (!(params.dx > 0.0) || !std::isfinite(params.dx)) throw std::invalid_argument("zigzag dx must be > 0 m");
   if (params.dy == 0.0 || !std::isfinite(params.dy))
     throw std::invalid_argument("zigzag dy must be non-zero (dy = 0 would make every line coincide)");

@@ -29,7 +29,6 @@ int textWidth(const std::string& s, double scale = 0.42) {
   return cv::getTextSize(s, kFont, scale, 1, &base).width;
 }
 
-
 // Distinct line colours (BGR) for the cycles: tab10 without grey and cyan.
 cv::Scalar cycleColour(std::size_t i) {
   static const std::size_t p[] = {0, 1, 2, 3, 4, 5, 6, 8};
@@ -54,7 +53,8 @@ View viewOf(const std::vector<BuildFolder>& builds, double margin) {
   bool any = false;
   for (const auto& b : builds)
     if (b.section_centre && b.section_size) {
-      const Eigen::Vector2d lo = *b.section_centre - 0.5 * *b.section_size, hi = *b.section_centre + 0.5 * *b.section_size;
+      const Eigen::Vector2d lo = *b.section_centre - 0.5 * *b.section_size,
+                            hi = *b.section_centre + 0.5 * *b.section_size;
       v = {std::min(v.x0, lo.x() - margin), std::max(v.x1, hi.x() + margin), std::min(v.y0, lo.y() - margin),
            std::max(v.y1, hi.y() + margin)};
       any = true;
@@ -98,9 +98,12 @@ void drawPanel(cv::Mat& img, cv::Rect r, const Cloud& cloud, double top, const V
   for (int y = 0; y < r.height; ++y)
     for (int x = 0; x < r.width; ++x) {
       double d;
-      if (cnt.at<double>(y, x) > 0) d = sum.at<double>(y, x) / cnt.at<double>(y, x);
-      else if (bcnt.at<double>(y, x) > 0) d = bsum.at<double>(y, x) / bcnt.at<double>(y, x);
-      else continue;
+      if (cnt.at<double>(y, x) > 0)
+        d = sum.at<double>(y, x) / cnt.at<double>(y, x);
+      else if (bcnt.at<double>(y, x) > 0)
+        d = bsum.at<double>(y, x) / bcnt.at<double>(y, x);
+      else
+        continue;
       img.at<cv::Vec3b>(r.y + y, r.x + x) = jetColour((d + range) / (2 * range));
     }
 }
@@ -145,8 +148,10 @@ cv::Mat drawSurfacesPerCycle(const std::vector<BuildFolder>& builds, const Figur
         auto px = [&](double x, double y) {
           return cv::Point(rect.x + int((x - v.x0) / (v.x1 - v.x0) * P), rect.y + int((v.y1 - y) / (v.y1 - v.y0) * P));
         };
-        const Eigen::Vector2d lo = *b.section_centre - 0.5 * *b.section_size, hi = *b.section_centre + 0.5 * *b.section_size;
-        const cv::Point a = px(lo.x(), lo.y()), bb = px(hi.x(), lo.y()), cc = px(hi.x(), hi.y()), d = px(lo.x(), hi.y());
+        const Eigen::Vector2d lo = *b.section_centre - 0.5 * *b.section_size,
+                              hi = *b.section_centre + 0.5 * *b.section_size;
+        const cv::Point a = px(lo.x(), lo.y()), bb = px(hi.x(), lo.y()), cc = px(hi.x(), hi.y()),
+                        d = px(lo.x(), hi.y());
         for (const auto& [p, q] : {std::pair{a, bb}, std::pair{bb, cc}, std::pair{cc, d}, std::pair{d, a}})
           dashedLine(img, p, q, kOutline, 4);
       }
@@ -154,7 +159,8 @@ cv::Mat drawSurfacesPerCycle(const std::vector<BuildFolder>& builds, const Figur
   }
   // Colour legend.
   const int lx = W - legend_w + 20, ly0 = head_h + title_h, lh = std::max(120, rows * (P + title_h) - title_h);
-  for (int y = 0; y < lh; ++y) cv::line(img, {lx, ly0 + y}, {lx + 18, ly0 + y}, cv::Scalar(jetColour(1.0 - double(y) / (lh - 1))), 1);
+  for (int y = 0; y < lh; ++y)
+    cv::line(img, {lx, ly0 + y}, {lx + 18, ly0 + y}, cv::Scalar(jetColour(1.0 - double(y) / (lh - 1))), 1);
   cv::rectangle(img, {lx, ly0}, {lx + 18, ly0 + lh}, kBlack, 1);
   const double rmm = o.colour_range * 1e3;
   for (int k = 0; k <= 6; ++k) {
@@ -164,8 +170,9 @@ cv::Mat drawSurfacesPerCycle(const std::vector<BuildFolder>& builds, const Figur
     label(img, formatText("%+.1f", val), {lx + 26, y + 4}, 0.38);
   }
   label(img, "mm", {lx + 26, ly0 - 10}, 0.38);
-  label(img, "colour: height - nominal top of the cycle, " + formatText("%.1f", -rmm) + " .. " + formatText("%+.1f", rmm) +
-                 " mm (clipped)",
+  label(img,
+        "colour: height - nominal top of the cycle, " + formatText("%.1f", -rmm) + " .. " + formatText("%+.1f", rmm) +
+            " mm (clipped)",
         {10, H - 24}, 0.42);
   label(img, "magenta dashes: nominal cross-section; white: no scan point", {10, H - 8}, 0.42);
   return img;
@@ -252,8 +259,9 @@ cv::Mat drawXzProfiles(const std::vector<BuildFolder>& builds, const FigureOptio
     cv::rectangle(img, px(v.x0, zmax), px(v.x1, zmin), kBlack, 1);
     label(img, "x (mm)", px(0.5 * (v.x0 + v.x1), zmin) + cv::Point(-20, 36), 0.42);
     label(img, "z (mm)", {x0 + 8, mt - 16}, 0.42);
-    label(img, b.label + (b.complete ? "" : " (incomplete)") + ": XZ section at y = " + formatMm(yc, "%.1f") + " mm (+-" +
-                   formatMm(o.section_band, "%.1f") + " mm)",
+    label(img,
+          b.label + (b.complete ? "" : " (incomplete)") + ": XZ section at y = " + formatMm(yc, "%.1f") + " mm (+-" +
+              formatMm(o.section_band, "%.1f") + " mm)",
           {x0 + ml, 16}, 0.48);
     double sx0 = v.x0, sx1 = v.x1;
     if (b.section_centre && b.section_size)
@@ -265,8 +273,10 @@ cv::Mat drawXzProfiles(const std::vector<BuildFolder>& builds, const FigureOptio
       if (cy.has_report) dashedLine(img, px(sx0, cy.nominal_top), px(sx1, cy.nominal_top), col);
       std::vector<cv::Point> line;
       auto flush = [&] {
-        if (line.size() > 1) cv::polylines(img, line, false, col, 1, cv::LINE_AA);
-        else if (line.size() == 1) cv::circle(img, line[0], 1, col, -1);
+        if (line.size() > 1)
+          cv::polylines(img, line, false, col, 1, cv::LINE_AA);
+        else if (line.size() == 1)
+          cv::circle(img, line[0], 1, col, -1);
         line.clear();
       };
       int gap = 0;

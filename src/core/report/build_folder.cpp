@@ -126,7 +126,8 @@ BuildFolder loadBuildFolder(const std::string& dir, bool load_scans) {
   if (ec) throw BuildFolderError(dir + ": cannot list (" + ec.message() + ")");
   int expected = 1;
   for (const auto& [i, p] : cycle_dirs) {
-    if (i != expected) throw BuildFolderError(p.string() + ": cycle " + std::to_string(expected) + " is missing before it");
+    if (i != expected)
+      throw BuildFolderError(p.string() + ": cycle " + std::to_string(expected) + " is missing before it");
     ++expected;
     BuildFolderCycle c;
     c.cycle = i;

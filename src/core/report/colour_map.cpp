@@ -22,9 +22,8 @@ cv::Vec3b jetColour(double t) {
 
 cv::Scalar tab10Colour(std::size_t i) {
   // blue, orange, green, red, purple, brown, pink, grey, olive, cyan
-  static const cv::Scalar t[] = {{180, 119, 31}, {14, 127, 255},  {44, 160, 44},   {40, 39, 214},
-                                 {189, 103, 148}, {75, 86, 140},  {194, 119, 227}, {127, 127, 127},
-                                 {34, 189, 188},  {207, 190, 23}};
+  static const cv::Scalar t[] = {{180, 119, 31}, {14, 127, 255},  {44, 160, 44},   {40, 39, 214},  {189, 103, 148},
+                                 {75, 86, 140},  {194, 119, 227}, {127, 127, 127}, {34, 189, 188}, {207, 190, 23}};
   return t[i % (sizeof t / sizeof t[0])];
 }
 

@@ -27,53 +27,76 @@ ComparisonTable compareBuilds(const std::vector<BuildFolder>& builds) {
     t.rows.push_back(std::move(r));
   };
   const std::string inc = " (incomplete)";
-  row("status", [&](const BuildFolder& b) -> std::string {
-    if (!b.complete) return "incomplete, " + std::to_string(b.cycles.size()) + " cycle folders";
-    return b.success ? "complete" : "failed: " + b.message;
-  }, "-");
-  row("correction", [](const BuildFolder& b) -> std::string { return b.correction ? "on" : "off"; }, "off / on");
-  row("integrated absolute volume error (mm^3)", [&](const BuildFolder& b) -> std::string {
-    std::optional<double> v = b.volume_error;
-    if (!b.complete)
-      if (const BuildFolderCycle* c = lastReported(b)) v = c->volume_error;
-    return (v ? formatText("%.1f", *v * 1e9) : std::string("n/a")) + (b.complete ? "" : inc);
-  }, formatText("%.1f", kPaperVolumeErrorOpen * 1e9) + " / " + formatText("%.1f", kPaperVolumeErrorCorrected * 1e9));
-  row("final height (mm)", [&](const BuildFolder& b) -> std::string {
-    if (b.complete) return formatMm(b.final_height, "%.3f");
-    const BuildFolderCycle* c = lastReported(b);
-    return c ? formatMm(c->height_after, "%.3f") + inc : "n/a";
-  }, "-");
-  row("final height error (mm)", [&](const BuildFolder& b) -> std::string {
-    if (b.complete) return formatMm(b.height_error, "%+.3f");
-    const BuildFolderCycle* c = lastReported(b);
-    return c ? formatMm(c->height_error, "%+.3f") + inc : "n/a";
-  }, "-");
-  row("delta h per cycle (mm; -> after correction)", [&](const BuildFolder& b) -> std::string {
-    std::string s;
-    for (const auto& c : b.cycles) {
-      if (!s.empty()) s += ", ";
-      if (!c.has_report) {
-        s += "?";
-        continue;
-      }
-      s += formatMm(c.delta_h);
-      if (c.corrected) s += "->" + formatMm(c.delta_h_after);
-    }
-    return s.empty() ? "n/a" : s;
-  }, "-");
-  row("correction layers added", [&](const BuildFolder& b) -> std::string {
-    if (b.complete) return std::to_string(b.correction_layers);
-    int k = 0;
-    for (const auto& c : b.cycles) k += c.correction_layers;
-    return std::to_string(k) + inc;
-  }, "-");
-  row("planning time per correction layer (s)", [&](const BuildFolder& b) -> std::string {
-    double t = 0;
-    int k = 0;
-    for (const auto& c : b.cycles)
-      if (c.has_report && c.correction_layers > 0) t += c.plan_time_per_layer * c.correction_layers, k += c.correction_layers;
-    return k ? formatText("%.3f", t / k) : "-";
-  }, formatText("%.2f", kPaperPlanTimePerLayer));
+  row(
+      "status",
+      [&](const BuildFolder& b) -> std::string {
+        if (!b.complete) return "incomplete, " + std::to_string(b.cycles.size()) + " cycle folders";
+        return b.success ? "complete" : "failed: " + b.message;
+      },
+      "-");
+  row(
+      "correction", [](const BuildFolder& b) -> std::string { return b.correction ? "on" : "off"; }, "off / on");
+  row(
+      "integrated absolute volume error (mm^3)",
+      [&](const BuildFolder& b) -> std::string {
+        std::optional<double> v = b.volume_error;
+        if (!b.complete)
+          if (const BuildFolderCycle* c = lastReported(b)) v = c->volume_error;
+        return (v ? formatText("%.1f", *v * 1e9) : std::string("n/a")) + (b.complete ? "" : inc);
+      },
+      formatText("%.1f", kPaperVolumeErrorOpen * 1e9) + " / " + formatText("%.1f", kPaperVolumeErrorCorrected * 1e9));
+  row(
+      "final height (mm)",
+      [&](const BuildFolder& b) -> std::string {
+        if (b.complete) return formatMm(b.final_height, "%.3f");
+        const BuildFolderCycle* c = lastReported(b);
+        return c ? formatMm(c->height_after, "%.3f") + inc : "n/a";
+      },
+      "-");
+  row(
+      "final height error (mm)",
+      [&](const BuildFolder& b) -> std::string {
+        if (b.complete) return formatMm(b.height_error, "%+.3f");
+        const BuildFolderCycle* c = lastReported(b);
+        return c ? formatMm(c->height_error, "%+.3f") + inc : "n/a";
+      },
+      "-");
+  row(
+      "delta h per cycle (mm; -> after correction)",
+      [&](const BuildFolder& b) -> std::string {
+        std::string s;
+        for (const auto& c : b.cycles) {
+          if (!s.empty()) s += ", ";
+          if (!c.has_report) {
+            s += "?";
+            continue;
+          }
+          s += formatMm(c.delta_h);
+          if (c.corrected) s += "->" + formatMm(c.delta_h_after);
+        }
+        return s.empty() ? "n/a" : s;
+      },
+      "-");
+  row(
+      "correction layers added",
+      [&](const BuildFolder& b) -> std::string {
+        if (b.complete) return std::to_string(b.correction_layers);
+        int k = 0;
+        for (const auto& c : b.cycles) k += c.correction_layers;
+        return std::to_string(k) + inc;
+      },
+      "-");
+  row(
+      "planning time per correction layer (s)",
+      [&](const BuildFolder& b) -> std::string {
+        double t = 0;
+        int k = 0;
+        for (const auto& c : b.cycles)
+          if (c.has_report && c.correction_layers > 0)
+            t += c.plan_time_per_layer * c.correction_layers, k += c.correction_layers;
+        return k ? formatText("%.3f", t / k) : "-";
+      },
+      formatText("%.2f", kPaperPlanTimePerLayer));
   return t;
 }
 

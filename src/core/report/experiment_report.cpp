@@ -35,24 +35,27 @@ std::string formatExperimentReport(const ExperimentConfig& cfg, const Experiment
   const ExperimentRun& open = res.open_loop;
   const ExperimentRun& paper = res.paper;
   const ExperimentRun& strat = res.strategy;
-  std::string s = formatText("\nThe paper's block (30 x 30 x %.0f mm, %d layers of %.1f mm, scans every %d layers), twin seed %u\n\n",
-                             layers * h * 1e3, layers, h * 1e3, cfg.per_cycle, cfg.seed);
-  s += formatText("%-42s %11s %11s %11s %11s %11s\n", "", "paper open", "twin open", "paper corr.", "twin paper", "twin strat.");
+  std::string s = formatText(
+      "\nThe paper's block (30 x 30 x %.0f mm, %d layers of %.1f mm, scans every %d layers), twin seed %u\n\n",
+      layers * h * 1e3, layers, h * 1e3, cfg.per_cycle, cfg.seed);
+  s += formatText("%-42s %11s %11s %11s %11s %11s\n", "", "paper open", "twin open", "paper corr.", "twin paper",
+                  "twin strat.");
   s += formatText("%-42s %11.1f %11.1f %11.1f %11.1f %11.1f\n", "integrated absolute volume error (mm^3)",
                   kPaperVolumeErrorOpen * 1e9, volumeMm3(open), kPaperVolumeErrorCorrected * 1e9, volumeMm3(paper),
                   volumeMm3(strat));
   auto top = [](const ExperimentRun& r) -> double {
     return r.final_map.empty()
                ? NAN
-               : r.volume_error * 1e9 - volumeErrorBreakdown(r.final_map, kFootprintHalf, kFootprintHalf, 0.016).outside * 1e9;
+               : r.volume_error * 1e9 -
+                     volumeErrorBreakdown(r.final_map, kFootprintHalf, kFootprintHalf, 0.016).outside * 1e9;
   };
-  s += formatText("%-42s %11s %11.1f %11s %11.1f %11.1f\n", "  of it inside the 30 x 30 mm footprint", "-", top(open), "-",
-                  top(paper), top(strat));
+  s += formatText("%-42s %11s %11.1f %11s %11.1f %11.1f\n", "  of it inside the 30 x 30 mm footprint", "-", top(open),
+                  "-", top(paper), top(strat));
   auto fh = [&](const ExperimentRun& r) -> double {
     return r.final_map.empty() ? NAN : (r.outcome.final_height - layers * h) * 1e3;
   };
-  s += formatText("%-42s %11s %11.3f %11s %11.3f %11.3f\n", "final mean height - 16 mm (mm)", "-", fh(open), "-", fh(paper),
-                  fh(strat));
+  s += formatText("%-42s %11s %11.3f %11s %11.3f %11.3f\n", "final mean height - 16 mm (mm)", "-", fh(open), "-",
+                  fh(paper), fh(strat));
   auto dh = [](const ExperimentRun& r) -> double {
     if (r.outcome.cycles.empty()) return NAN;
     const auto& c = r.outcome.cycles.back();
@@ -60,23 +63,26 @@ std::string formatExperimentReport(const ExperimentConfig& cfg, const Experiment
   };
   s += formatText("%-42s %11s %11.2f %11s %11.2f %11.2f\n", "final dh, 1 mm in from the walls (mm)", "-", dh(open), "-",
                   dh(paper), dh(strat));
-  s += formatText("%-42s %11s %11d %11s %11d %11d\n", "correction layers added", "0", 0, "-", paper.outcome.correction_layers,
-                  strat.outcome.correction_layers);
+  s += formatText("%-42s %11s %11d %11s %11d %11d\n", "correction layers added", "0", 0, "-",
+                  paper.outcome.correction_layers, strat.outcome.correction_layers);
   s += formatText("%-42s %11s %11s %11.2f %11.4f %11.4f\n", "planning time per correction layer (s)", "-", "-",
                   kPaperPlanTimePerLayer, planTimePerLayer(paper), planTimePerLayer(strat));
-  s += formatText("%-42s %11s %11.1f %11s %11.1f %11.1f\n", "simulation wall time (s)", "-", open.seconds, "-", paper.seconds,
-                  strat.seconds);
+  s += formatText("%-42s %11s %11.1f %11s %11.1f %11.1f\n", "simulation wall time (s)", "-", open.seconds, "-",
+                  paper.seconds, strat.seconds);
   for (const ExperimentBuild b : res.shown) {
-    s += formatText("\n%s: cycle | n_i | dh before -> after (mm) | peak before -> after (mm) | K | H_a (mm) | dH_i (mm) | n_i+1\n",
-                    experimentBuildName(b));
+    s += formatText(
+        "\n%s: cycle | n_i | dh before -> after (mm) | peak before -> after (mm) | K | H_a (mm) | dH_i (mm) | n_i+1\n",
+        experimentBuildName(b));
     for (const auto& c : res.run(b).outcome.cycles)
-      s += formatText("  %d | %2d | %5.2f -> %5.2f | %6.2f -> %6.2f | %2d | %6.2f | %+6.2f | %d\n", c.cycle, c.nominal_layers,
-                      c.delta_h * 1e3, (c.corrected ? c.delta_h_after : c.delta_h) * 1e3, c.peak_before * 1e3,
-                      (c.corrected ? c.peak_after : c.peak_before) * 1e3, c.correction_layers,
+      s += formatText("  %d | %2d | %5.2f -> %5.2f | %6.2f -> %6.2f | %2d | %6.2f | %+6.2f | %d\n", c.cycle,
+                      c.nominal_layers, c.delta_h * 1e3, (c.corrected ? c.delta_h_after : c.delta_h) * 1e3,
+                      c.peak_before * 1e3, (c.corrected ? c.peak_after : c.peak_before) * 1e3, c.correction_layers,
                       (c.corrected ? c.height_after : c.height_before) * 1e3, c.height_error * 1e3, c.next_layers);
   }
-  s += formatText("\nwhere the final volume error lies (mm^3): beside the walls | inside, above / below the nominal top:\n"
-                  "%-12s %8s | %-17s %-17s %-17s\n", "", "outside", "rim < 1 mm", "band 1-3 mm", "core > 3 mm");
+  s += formatText(
+      "\nwhere the final volume error lies (mm^3): beside the walls | inside, above / below the nominal top:\n"
+      "%-12s %8s | %-17s %-17s %-17s\n",
+      "", "outside", "rim < 1 mm", "band 1-3 mm", "core > 3 mm");
   for (const ExperimentBuild b : res.shown) {
     const ErrorBreakdown e = volumeErrorBreakdown(res.run(b).final_map, kFootprintHalf, kFootprintHalf, layers * h);
     s += formatText("%-12s %8.1f | %7.1f / %-7.1f %7.1f / %-7.1f %7.1f / %-7.1f (sum %.1f)\n", experimentBuildName(b),
@@ -89,25 +95,31 @@ std::string formatExperimentReport(const ExperimentConfig& cfg, const Experiment
 nlohmann::json experimentSummary(const ExperimentConfig& cfg, const ExperimentResult& res) {
   const double top = cfg.layers * ExperimentConfig::kLayerHeight;
   auto record = [&](const ExperimentRun& r) {
-    nlohmann::json j = {{"volume_error", r.volume_error}, {"final_height", r.outcome.final_height},
+    nlohmann::json j = {{"volume_error", r.volume_error},
+                        {"final_height", r.outcome.final_height},
                         {"correction_layers", r.outcome.correction_layers}};
     if (!r.final_map.empty())
-      j["volume_error_outside_footprint"] = volumeErrorBreakdown(r.final_map, kFootprintHalf, kFootprintHalf, top).outside;
+      j["volume_error_outside_footprint"] =
+          volumeErrorBreakdown(r.final_map, kFootprintHalf, kFootprintHalf, top).outside;
     nlohmann::json cycles = nlohmann::json::array();
     for (const auto& c : r.outcome.cycles)
-      cycles.push_back({{"cycle", c.cycle}, {"nominal_layers", c.nominal_layers}, {"delta_h", c.delta_h},
-                        {"delta_h_after", c.delta_h_after}, {"correction_layers", c.correction_layers},
-                        {"height_after", c.height_after}, {"height_error", c.height_error}, {"next_layers", c.next_layers}});
+      cycles.push_back({{"cycle", c.cycle},
+                        {"nominal_layers", c.nominal_layers},
+                        {"delta_h", c.delta_h},
+                        {"delta_h_after", c.delta_h_after},
+                        {"correction_layers", c.correction_layers},
+                        {"height_after", c.height_after},
+                        {"height_error", c.height_error},
+                        {"next_layers", c.next_layers}});
     j["cycles"] = cycles;
     return j;
   };
-  nlohmann::json summary = {
-      {"units", {{"length", "m"}, {"volume", "m^3"}, {"time", "s"}}},
-      {"seed", cfg.seed},
-      {"paper",
-       {{"open_loop_volume_error", kPaperVolumeErrorOpen},
-        {"corrected_volume_error", kPaperVolumeErrorCorrected},
-        {"plan_time_per_layer", kPaperPlanTimePerLayer}}}};
+  nlohmann::json summary = {{"units", {{"length", "m"}, {"volume", "m^3"}, {"time", "s"}}},
+                            {"seed", cfg.seed},
+                            {"paper",
+                             {{"open_loop_volume_error", kPaperVolumeErrorOpen},
+                              {"corrected_volume_error", kPaperVolumeErrorCorrected},
+                              {"plan_time_per_layer", kPaperPlanTimePerLayer}}}};
   // The open-loop and paper columns unless only the strategy build was asked for.
   if (std::find(res.shown.begin(), res.shown.end(), ExperimentBuild::OpenLoop) != res.shown.end()) {
     summary["open_loop"] = record(res.open_loop);
@@ -132,7 +144,8 @@ cv::Mat drawExperimentSurfaces(const ExperimentResult& res, double half) {
           const double x = -half + 2 * half * px / (cell - 10.0), y = half - 2 * half * py / (cell - 10.0);
           const double z = m.sample(x, y);
           // colour: +-1.5 mm around the cycle's nominal top
-          img.at<cv::Vec3b>(pad + row * (cell + pad) + py, pad / 2 + c * cell + px) = jetColour((z - top + 0.0015) / 0.003);
+          img.at<cv::Vec3b>(pad + row * (cell + pad) + py, pad / 2 + c * cell + px) =
+              jetColour((z - top + 0.0015) / 0.003);
         }
       const std::string t =
           formatText("%s c%d %s", experimentBuildName(res.shown[row]), snaps[c].cycle, snaps[c].when.c_str());
@@ -140,8 +153,8 @@ cv::Mat drawExperimentSurfaces(const ExperimentResult& res, double half) {
                   cv::FONT_HERSHEY_SIMPLEX, 0.38, {0, 0, 0}, 1, cv::LINE_AA);
     }
   }
-  cv::putText(img, "colour: height - nominal top of the cycle, -1.5 mm (blue) .. +1.5 mm (red)", {pad / 2, img.rows - 8},
-              cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::putText(img, "colour: height - nominal top of the cycle, -1.5 mm (blue) .. +1.5 mm (red)",
+              {pad / 2, img.rows - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
   return img;
 }
 
@@ -169,8 +182,8 @@ cv::Mat drawExperimentProfiles(const ExperimentResult& res, double half) {
       for (double x = -half; x <= half; x += 0.0002) line.push_back(px(x, snaps[c].map.sample(x, 0.0)));
       cv::polylines(img, line, false, cv::Scalar(col[0], col[1], col[2]), 1, cv::LINE_AA);
     }
-    cv::putText(img, std::string(experimentBuildName(res.shown[r])) + ": XZ profile at y = 0 after each scan", {x0 + m, 25},
-                cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
+    cv::putText(img, std::string(experimentBuildName(res.shown[r])) + ": XZ profile at y = 0 after each scan",
+                {x0 + m, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
   }
   return img;
 }

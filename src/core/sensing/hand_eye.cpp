@@ -18,7 +18,8 @@ Pose makePose(const Eigen::Vector3d& t, double qx, double qy, double qz, double 
     throw std::invalid_argument("pose: non-finite translation or quaternion");
   Eigen::Quaterniond q(qw, qx, qy, qz);
   if (std::abs(q.norm() - 1.0) > 1e-3)
-    throw std::invalid_argument("pose: quaternion (x, y, z, w) is not unit length (norm " + std::to_string(q.norm()) + ")");
+    throw std::invalid_argument("pose: quaternion (x, y, z, w) is not unit length (norm " + std::to_string(q.norm()) +
+                                ")");
   Pose T = Pose::Identity();
   T.linear() = q.normalized().toRotationMatrix();
   T.translation() = t;
@@ -259,8 +260,8 @@ HandEyeCalibrationResult calibrateHandEye(const std::vector<SphereProfile>& prof
     }
     const double ratio = c.radius / R;
     if (!(ratio >= params.min_circle_ratio && ratio <= params.max_circle_ratio)) {
-      why << i << ": circle radius " << c.radius * 1e3 << " mm is " << ratio
-          << " of the sphere radius (accepted " << params.min_circle_ratio << ".." << params.max_circle_ratio << ")";
+      why << i << ": circle radius " << c.radius * 1e3 << " mm is " << ratio << " of the sphere radius (accepted "
+          << params.min_circle_ratio << ".." << params.max_circle_ratio << ")";
       result.rejected.push_back(why.str());
       continue;
     }
@@ -301,8 +302,8 @@ HandEyeCalibrationResult calibrateHandEye(const std::vector<SphereProfile>& prof
   // Relative rotations about axes that are all parallel leave the translation along that axis unobservable.
   if (axis_spread < params.min_axis_spread_deg) {
     std::ostringstream m;
-    m << "hand-eye calibration: degenerate pose set: every orientation change is about one axis (spread "
-      << axis_spread << " deg, need " << params.min_axis_spread_deg
+    m << "hand-eye calibration: degenerate pose set: every orientation change is about one axis (spread " << axis_spread
+      << " deg, need " << params.min_axis_spread_deg
       << "); the sensor offset along that axis is unobservable. Add poses tilted about a second axis";
     throw CalibrationError(m.str());
   }
@@ -327,7 +328,8 @@ HandEyeCalibrationResult calibrateHandEye(const std::vector<SphereProfile>& prof
       if (support > best_support) best_support = support, best = c;
     }
     for (std::size_t i = 0; i < obs.size(); ++i)
-      s[i] = (cand[2 * i] - cand[best]).norm() <= (cand[2 * i + 1] - cand[best]).norm() ? obs[i].s_plus : obs[i].s_minus;
+      s[i] =
+          (cand[2 * i] - cand[best]).norm() <= (cand[2 * i + 1] - cand[best]).norm() ? obs[i].s_plus : obs[i].s_minus;
   }
 
   // 4. Gauss-Newton: r_i = A_i (R s_i + t) + b_i - c, unknowns (rotation increment, t, c).
@@ -354,7 +356,7 @@ HandEyeCalibrationResult calibrateHandEye(const std::vector<SphereProfile>& prof
     linearise();
     const Eigen::VectorXd d = J.colPivHouseholderQr().solve(-r);
     Rm = Eigen::AngleAxisd(d.head<3>().norm(), d.head<3>().norm() > 0 ? Eigen::Vector3d(d.head<3>().normalized())
-                                                                        : Eigen::Vector3d::UnitX())
+                                                                      : Eigen::Vector3d::UnitX())
              .toRotationMatrix() *
          Rm;
     t += d.segment<3>(3);

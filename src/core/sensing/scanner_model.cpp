@@ -143,8 +143,9 @@ ScannerModel::ScannerModel(const ScannerParams& params) : params_(params), rng_(
   z_apex_ = slope_ > 0 ? p.z_start - p.width_start / slope_ : -std::numeric_limits<double>::infinity();
   if (!(p.z_digit >= 0) || !(p.noise_sigma >= 0) || !(p.march_step > 0) || !(p.search_beyond >= 0) ||
       !(p.spatter_max_height >= 0) || !(p.shiny_spot_size > 0) || !(p.max_profile_rate > 0))
-    throw std::invalid_argument("scanner: z_digit, noise_sigma, search_beyond, spatter_max_height >= 0; "
-                                "march_step, shiny_spot_size, max_profile_rate > 0");
+    throw std::invalid_argument(
+        "scanner: z_digit, noise_sigma, search_beyond, spatter_max_height >= 0; "
+        "march_step, shiny_spot_size, max_profile_rate > 0");
   for (double pr : {p.spatter_probability, p.dropout_probability, p.shiny_fraction, p.shiny_dropout_probability})
     if (!(pr >= 0 && pr <= 1)) throw std::invalid_argument("scanner: probabilities and fractions must be in [0, 1]");
 }
@@ -195,7 +196,8 @@ void ScannerModel::castWith(const Field& surface, const Eigen::Isometry3d& T, Pr
   // same hit. The 1 nm margin covers rounding in the bilinear interpolation.
   auto boundUnder = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return surface.maxZIn(std::min(a.x(), b.x()), std::min(a.y(), b.y()), std::max(a.x(), b.x()),
-                          std::max(a.y(), b.y())) + 1e-9;
+                          std::max(a.y(), b.y())) +
+           1e-9;
   };
   constexpr long kMaxSpan = 64;  // steps skipped at most at once (32 mm at 0.5 mm)
   std::uniform_real_distribution<double> uni(0.0, 1.0);
@@ -230,7 +232,7 @@ void ScannerModel::castWith(const Field& surface, const Eigen::Isometry3d& T, Pr
     const double start = std::max(0.0, s0);
     double lo = start, hi = -1.0;
     double flo = f_start, fhi = 0.0;  // f(lo) (NaN: not evaluated), f(hi)
-    long ks = 0, span = kMaxSpan;  // lo = sample ks; the next stretch tried: samples ks+1..ks+span
+    long ks = 0, span = kMaxSpan;     // lo = sample ks; the next stretch tried: samples ks+1..ks+span
     for (;;) {
       if (span > 1) {
         const double se = std::min(start + double(ks + span) * step, s1);

@@ -28,8 +28,8 @@ bool insideRing(const Ring& r, double x, double y) {
 
 }  // namespace
 
-double sampleHeightGrid(const float* zs, int width, int height, double resolution, double origin_x,
-                        double origin_y, double x, double y) {
+double sampleHeightGrid(const float* zs, int width, int height, double resolution, double origin_x, double origin_y,
+                        double x, double y) {
   if (width <= 0 || height <= 0) return 0.0;
   auto at = [&](int ix, int iy) { return double(zs[std::size_t(iy) * width + ix]); };
   double fx = std::clamp((x - origin_x) / resolution, 0.0, double(width - 1));
@@ -45,15 +45,10 @@ double HeightGrid::sample(double x, double y) const {
   return sampleHeightGrid(z.data(), width, height, resolution, origin_x, origin_y, x, y);
 }
 
-double HeightGrid::minZ() const {
-  return z.empty() ? 0.0 : *std::min_element(z.begin(), z.end());
-}
-double HeightGrid::maxZ() const {
-  return z.empty() ? 0.0 : *std::max_element(z.begin(), z.end());
-}
+double HeightGrid::minZ() const { return z.empty() ? 0.0 : *std::min_element(z.begin(), z.end()); }
+double HeightGrid::maxZ() const { return z.empty() ? 0.0 : *std::max_element(z.begin(), z.end()); }
 
-HeightGrid makeHeightGrid(double x_min, double x_max, double y_min, double y_max, double resolution,
-                          double z0) {
+HeightGrid makeHeightGrid(double x_min, double x_max, double y_min, double y_max, double resolution, double z0) {
   if (!(resolution > 0) || !finite(resolution) || !finite(x_min) || !finite(x_max) || !finite(y_min) ||
       !finite(y_max) || !finite(z0))
     throw std::invalid_argument("height grid: resolution must be > 0 and every bound finite");
@@ -77,9 +72,8 @@ DepositionTwin::DepositionTwin(HeightGrid initial, const DepositionParams& param
     : params_(params), rng_(params.seed) {
   const auto& p = params_;
   if (!(p.powder_mass_flow >= 0) || !(p.density > 0) || !(p.catchment_efficiency >= 0) ||
-      !(p.catchment_efficiency <= 1) || !(p.beam_diameter > 0) || !(p.capture_window > 0) ||
-      !(p.capture_depth >= 0) || !(p.pool_levelling_time >= 0) ||
-      !(p.heat_gain >= 0) || !(p.heat_time_constant > 0) || !(p.heat_radius > 0) ||
+      !(p.catchment_efficiency <= 1) || !(p.beam_diameter > 0) || !(p.capture_window > 0) || !(p.capture_depth >= 0) ||
+      !(p.pool_levelling_time >= 0) || !(p.heat_gain >= 0) || !(p.heat_time_constant > 0) || !(p.heat_radius > 0) ||
       !(p.flow_noise >= 0) || !(p.flow_noise_time > 0) || !(p.max_step > 0) || !(p.max_dt > 0) ||
       !finite(p.focus_offset))
     throw std::invalid_argument(
@@ -90,8 +84,7 @@ DepositionTwin::DepositionTwin(HeightGrid initial, const DepositionParams& param
 }
 
 void DepositionTwin::reset(HeightGrid initial) {
-  if (initial.empty() || initial.z.size() != std::size_t(initial.width) * initial.height ||
-      !(initial.resolution > 0))
+  if (initial.empty() || initial.z.size() != std::size_t(initial.width) * initial.height || !(initial.resolution > 0))
     throw std::invalid_argument("deposition twin: empty or inconsistent height grid");
   map_ = std::move(initial);
   deposited_ = 0.0;
@@ -150,8 +143,8 @@ void DepositionTwin::depositAt(const Point3& p, double dt) {
   const double pool = map_.sample(p.x(), p.y());
   if (std::abs(pool - plane) > params_.capture_window) return;
   // Powder landing on a cell far below the melt pool (beside a wall) falls past it: lost.
-  const float floor_z = params_.capture_depth > 0 ? float(pool - params_.capture_depth)
-                                                  : -std::numeric_limits<float>::infinity();
+  const float floor_z =
+      params_.capture_depth > 0 ? float(pool - params_.capture_depth) : -std::numeric_limits<float>::infinity();
   const double flow = std::max(0.0, 1.0 + flow_state_);
   const double heat = 1.0 + params_.heat_gain * heatAt(p.head<2>());
   const double volume = nominalDepositionRate(params_) * flow * heat * dt;
@@ -300,8 +293,10 @@ double executeToolPath(DepositionTwin& twin, const ToolPath& path, const MotionP
     const double T = 2 * ta + tc;
     auto pos = [&](double tau) {
       double d;
-      if (tau < ta) d = 0.5 * a * tau * tau;
-      else if (tau < ta + tc) d = sa + v * (tau - ta);
+      if (tau < ta)
+        d = 0.5 * a * tau * tau;
+      else if (tau < ta + tc)
+        d = sa + v * (tau - ta);
       else {
         const double r = std::max(0.0, T - tau);
         d = L - 0.5 * a * r * r;

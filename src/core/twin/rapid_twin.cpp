@@ -35,7 +35,8 @@ std::unique_ptr<rapid::RapidTask> makeRapidTask(const RapidMotion& motion) {
 
 double executeToolPathThroughRapid(DepositionTwin& twin, rapid::RapidTask& task, const ToolPath& path,
                                    const RapidMotion& motion, double t) {
-  if (!(motion.sample_period > 0.0)) throw std::invalid_argument("executeToolPathThroughRapid: sample_period must be > 0 s");
+  if (!(motion.sample_period > 0.0))
+    throw std::invalid_argument("executeToolPathThroughRapid: sample_period must be > 0 s");
   const std::vector<RapidModule> modules = generateRapidPrintProgram(path, motion.program);
   rapid::RapidProgram program(rapidSignals(motion));
   for (const RapidModule& m : modules) program.loadModule(m.text, m.name + ".mod", false);

@@ -30,9 +30,7 @@ struct Recorder {
   laam::ProgramRunnerCallbacks callbacks() {
     laam::ProgramRunnerCallbacks cb;
     cb.log = [this](laam::RunnerLogLevel, const std::string& text, bool) { add(log, text); };
-    cb.feedback = [this](std::uint64_t, const std::string& state, const std::string&, double) {
-      add(feedback, state);
-    };
+    cb.feedback = [this](std::uint64_t, const std::string& state, const std::string&, double) { add(feedback, state); };
     cb.job_done = [this](const laam::ProgramJob& job, const laam::ProgramOutcome& outcome) {
       std::lock_guard<std::mutex> lock(mutex);
       done.emplace_back(job, outcome);
@@ -49,8 +47,7 @@ struct Recorder {
   // Waits (wall clock) for the first outcome; nullopt on timeout.
   std::optional<laam::ProgramOutcome> outcome(double seconds) {
     std::unique_lock<std::mutex> lock(mutex);
-    if (!cv.wait_for(lock, std::chrono::duration<double>(seconds), [&] { return !done.empty(); }))
-      return std::nullopt;
+    if (!cv.wait_for(lock, std::chrono::duration<double>(seconds), [&] { return !done.empty(); })) return std::nullopt;
     return done.front().second;
   }
   bool saw(const std::vector<std::string>& list, const std::string& text) {

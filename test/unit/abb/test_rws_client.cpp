@@ -22,8 +22,8 @@ RwsOptions optionsFor(const FakeRwsServer& server) {
 
 // What an IRC5 answers to a GET with ?json=1 (RWS 1.0 layout).
 std::string jsonState(const std::string& type, const std::string& field, const std::string& value) {
-  return R"({"_links":{"base":{"href":"http://127.0.0.1/rw/"}},"_embedded":{"_state":[{"_type":")" +
-         type + R"(","_title":"x",")" + field + R"(":")" + value + R"("}]}})";
+  return R"({"_links":{"base":{"href":"http://127.0.0.1/rw/"}},"_embedded":{"_state":[{"_type":")" + type +
+         R"(","_title":"x",")" + field + R"(":")" + value + R"("}]}})";
 }
 
 }  // namespace
@@ -84,9 +84,8 @@ TEST(RwsClient, WrongPasswordIs401WithStatus) {
 
 TEST(RwsClient, ProgramLifecycleRequestsAreRws10) {
   FakeRwsServer server;
-  server.setHandler([](const httplib::Request& req, httplib::Response& res) {
-    res.status = req.method == "PUT" ? 201 : 204;
-  });
+  server.setHandler(
+      [](const httplib::Request& req, httplib::Response& res) { res.status = req.method == "PUT" ? 201 : 204; });
   RwsClient client(optionsFor(server));
   const std::string module = "MODULE LAAM_PRINT\nENDMODULE\n";
   client.uploadFile("LAAM_PRINT.mod", module);
@@ -215,13 +214,12 @@ TEST(RwsClient, EventLogParsed) {
   server.setHandler([](const httplib::Request& req, httplib::Response& res) {
     if (req.path != "/rw/elog/0") return;  // the logout at destruction
     EXPECT_EQ(req.get_param_value("lang"), "en");
-    res.set_content(
-        R"({"_embedded":{"_state":[)"
-        R"({"_type":"elog-message-li","_title":"/rw/elog/0/12","msgtype":"3","code":"40192",)"
-        R"("tstamp":"2026-12-12 T 23:00:00","title":"Load error","desc":"line 7: unknown"},)"
-        R"({"_type":"elog-message-li","_title":"/rw/elog/0/11","msgtype":"1","code":"10002",)"
-        R"("tstamp":"2026-12-12 T 22:59:00","title":"Program pointer reset","desc":""}]}})",
-        "application/json");
+    res.set_content(R"({"_embedded":{"_state":[)"
+                    R"({"_type":"elog-message-li","_title":"/rw/elog/0/12","msgtype":"3","code":"40192",)"
+                    R"("tstamp":"2026-12-12 T 23:00:00","title":"Load error","desc":"line 7: unknown"},)"
+                    R"({"_type":"elog-message-li","_title":"/rw/elog/0/11","msgtype":"1","code":"10002",)"
+                    R"("tstamp":"2026-12-12 T 22:59:00","title":"Program pointer reset","desc":""}]}})",
+                    "application/json");
   });
   RwsClient client(optionsFor(server));
   const auto log = client.eventLog(0);

@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "laam_correction/planner/correction_planner.hpp"
 #include "laam_correction/cad/nominal_paths.hpp"
 #include "laam_correction/cad/stl_shapes.hpp"
+#include "laam_correction/planner/correction_planner.hpp"
 #include "test_helpers.hpp"
 
 using laam::NominalPathParams;
@@ -88,7 +88,8 @@ TEST(NominalPaths, HatchSpacingIsDx) {
         off.push_back(n.dot(s.start.head<2>()));
       }
     std::sort(off.begin(), off.end());
-    off.erase(std::unique(off.begin(), off.end(), [](double a, double b) { return std::abs(a - b) < 1e-7; }), off.end());
+    off.erase(std::unique(off.begin(), off.end(), [](double a, double b) { return std::abs(a - b) < 1e-7; }),
+              off.end());
     ASSERT_GT(off.size(), 5u);
     const double spacing = 0.001 * std::sin(std::atan2(1.0, 0.001));
     for (std::size_t i = 1; i < off.size(); ++i) EXPECT_NEAR(off[i] - off[i - 1], spacing, 1e-8);
@@ -108,7 +109,7 @@ TEST(NominalPaths, HoledAndTaperedSections) {
   const auto bottom = laam::nominalLayer(taper, 0, np);
   const auto top = laam::nominalLayer(taper, 19, np);
   expectOnInside(top, taper.slice(19 * 0.0005));
-  EXPECT_LT(top.laserOnLength(), 0.35 * bottom.laserOnLength());  // (0.5 + 0.025)^2 of the area
+  EXPECT_LT(top.laserOnLength(), 0.35 * bottom.laserOnLength());    // (0.5 + 0.025)^2 of the area
   EXPECT_TRUE(laam::nominalLayer(taper, 20, np).segments.empty());  // above the part
 }
 

@@ -1,14 +1,14 @@
 // STL reading and CAD slicing against sections known in closed form.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cstdio>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
-#include "laam_correction/planner/deposition_region.hpp"
 #include "laam_correction/cad/stl_shapes.hpp"
 #include "laam_correction/cad/stl_slicer.hpp"
+#include "laam_correction/planner/deposition_region.hpp"
 #include "test_helpers.hpp"
 
 using laam::PartMesh;
@@ -24,9 +24,7 @@ namespace {
 
 constexpr double kF = 1e-8;  // m: STL stores float32; a 30 mm coordinate is exact to ~2e-9 m
 
-std::string tmpPath(const std::string& name) {
-  return "/tmp/laam_test_stl_" + std::to_string(::getpid()) + "_" + name;
-}
+std::string tmpPath(const std::string& name) { return "/tmp/laam_test_stl_" + std::to_string(::getpid()) + "_" + name; }
 
 struct TmpFile {
   std::string path;
@@ -49,7 +47,7 @@ PartMesh roundTrip(const laam::TriangleSoup& soup, StlFormat f, const std::strin
 void expectBox(const std::vector<PolygonWithHoles>& s, double x0, double y0, double x1, double y1, double tol = kF) {
   ASSERT_EQ(s.size(), 1u);
   EXPECT_TRUE(s[0].holes.empty());
-  ASSERT_EQ(s[0].outer.vertices.size(), 4u);  // collinear points of the side diagonals removed
+  ASSERT_EQ(s[0].outer.vertices.size(), 4u);   // collinear points of the side diagonals removed
   EXPECT_GT(laam::signedArea(s[0].outer), 0);  // CCW
   for (const auto& v : s[0].outer.vertices) {
     EXPECT_TRUE(std::abs(v.x() - x0) < tol || std::abs(v.x() - x1) < tol) << v.transpose();
@@ -199,7 +197,8 @@ TEST(StlSlicer, MalformedFilesAreReportedClearly) {
     std::ifstream in(f.path, std::ios::binary);
     std::string d((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     in.close();
-    std::ofstream(f.path, std::ios::binary | std::ios::trunc).write(d.data(), static_cast<std::streamsize>(d.size() - 7));
+    std::ofstream(f.path, std::ios::binary | std::ios::trunc)
+        .write(d.data(), static_cast<std::streamsize>(d.size() - 7));
     try {
       laam::readStl(f.path);
       FAIL() << "truncated binary accepted";

@@ -47,8 +47,8 @@ TEST(BuildCycle, AnOvershootAimsAtTheNextTargetAboveInsteadOfEndingTheBuild) {
   // already passed; n_2 = 0 would end the build at 8.7 mm.
   EXPECT_EQ(laam::nextCycle(1, 0.004, 0.0087, 0.0005, 0.016).next_layers, 0);
   const laam::CycleUpdate u = laam::nextCycleSkippingReached(1, 0.004, 0.0087, 0.0005, 0.016);
-  EXPECT_NEAR(u.target, 0.012, 1e-12);       // cycle 3's target
-  EXPECT_EQ(u.next_layers, 7);               // (12 - 8.7) / 0.5 = 6.6 -> 7
+  EXPECT_NEAR(u.target, 0.012, 1e-12);  // cycle 3's target
+  EXPECT_EQ(u.next_layers, 7);          // (12 - 8.7) / 0.5 = 6.6 -> 7
   EXPECT_NEAR(u.height_error, 0.004 - 0.0087, 1e-12);
   // At the part's height nothing more is added.
   EXPECT_EQ(laam::nextCycleSkippingReached(4, 0.004, 0.0161, 0.0005, 0.016).next_layers, 0);

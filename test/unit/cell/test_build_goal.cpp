@@ -125,7 +125,9 @@ TEST(BuildGoal, PartMustStandOnTheSubstrate) {
   goal.part_file = dir + "/raised.stl";
   CellBuildConfig config;
   config.part_unit_scale = 1.0;
-  EXPECT_EQ(abortText(goal, config).rfind("the part's bottom must be at z = 0 (the substrate top, workpiece frame); it is at 0.002", 0), 0u)
+  EXPECT_EQ(abortText(goal, config)
+                .rfind("the part's bottom must be at z = 0 (the substrate top, workpiece frame); it is at 0.002", 0),
+            0u)
       << abortText(goal, config);
 }
 

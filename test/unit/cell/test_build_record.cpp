@@ -7,9 +7,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "laam_correction/cell/build_record.hpp"
 #include "laam_correction/cad/part_nominal.hpp"
 #include "laam_correction/cad/stl_shapes.hpp"
+#include "laam_correction/cell/build_record.hpp"
 
 namespace {
 

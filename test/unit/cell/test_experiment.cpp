@@ -34,7 +34,7 @@ TEST(Experiment, TwinCellScanSamplesTheMapAndKeepsASnapshot) {
   TwinCell cell(twin, MotionProfile{}, nullptr, 1e-3, 0.0, 7);
   const Cloud::Ptr c = cell.scan(1, "after deposition");
   ASSERT_EQ(c->size(), std::size_t(twin.map().width * twin.map().height));  // pitch = cell, 5 x 5
-  for (const auto& p : c->points) EXPECT_NEAR(p.z, 0.0005, 1e-9);  // no noise
+  for (const auto& p : c->points) EXPECT_NEAR(p.z, 0.0005, 1e-9);           // no noise
   ASSERT_EQ(cell.snapshots.size(), 1u);
   EXPECT_EQ(cell.snapshots[0].cycle, 1);
   EXPECT_EQ(cell.snapshots[0].when, "after deposition");
@@ -49,19 +49,26 @@ TEST(Experiment, BreakdownSplitsTheVolumeErrorByWhereItLies) {
     for (int ix = 0; ix < m.width; ++ix) {
       const double x = m.cellX(ix), y = m.cellY(iy);
       const double d = std::min(0.015 - std::abs(x), 0.015 - std::abs(y));
-      if (d < 0) m.at(ix, iy) = 0.0001f;                  // 0.1 mm beside the walls
-      else if (d < 0.001) m.at(ix, iy) = float(top + 0.001);  // rim 1 mm high
-      else if (d < 0.003) m.at(ix, iy) = float(top - 0.0005); // band 0.5 mm low
-      else m.at(ix, iy) = float(top);                        // core exact
+      if (d < 0)
+        m.at(ix, iy) = 0.0001f;  // 0.1 mm beside the walls
+      else if (d < 0.001)
+        m.at(ix, iy) = float(top + 0.001);  // rim 1 mm high
+      else if (d < 0.003)
+        m.at(ix, iy) = float(top - 0.0005);  // band 0.5 mm low
+      else
+        m.at(ix, iy) = float(top);  // core exact
     }
   const ErrorBreakdown b = volumeErrorBreakdown(m, 0.015, 0.015, top);
   int outside = 0, rim = 0, band = 0;
   for (int iy = 0; iy < m.height; ++iy)
     for (int ix = 0; ix < m.width; ++ix) {
       const double d = std::min(0.015 - std::abs(m.cellX(ix)), 0.015 - std::abs(m.cellY(iy)));
-      if (d < 0) ++outside;
-      else if (d < 0.001) ++rim;
-      else if (d < 0.003) ++band;
+      if (d < 0)
+        ++outside;
+      else if (d < 0.001)
+        ++rim;
+      else if (d < 0.003)
+        ++band;
     }
   ASSERT_GT(outside * rim * band, 0);
   // Heights are floats: relative 1e-6.

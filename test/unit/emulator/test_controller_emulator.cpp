@@ -43,7 +43,9 @@ class Rws {
   httplib::Result post(const std::string& path, const std::string& form = "") {
     return keep(cli_.Post(path.c_str(), form, "application/x-www-form-urlencoded"));
   }
-  httplib::Result put(const std::string& path, const std::string& body) { return keep(cli_.Put(path.c_str(), body, "text/plain")); }
+  httplib::Result put(const std::string& path, const std::string& body) {
+    return keep(cli_.Put(path.c_str(), body, "text/plain"));
+  }
   httplib::Result del(const std::string& path) { return keep(cli_.Delete(path.c_str())); }
   const std::string& cookie() const { return cookie_; }
 
@@ -187,8 +189,9 @@ TEST(ControllerEmulator, JsonAndXhtmlRepresentations) {
 TEST(ControllerEmulator, UnknownResourcesAre404) {
   ControllerEmulator emu(testOptions());
   Rws rws(emu.start());
-  for (const char* path : {"/rw/nothing", "/rw/rapid/tasks/T_ROB9", "/rw/iosystem/signals/doNoSuchSignal",
-                           "/fileservice/$HOME/missing.mod", "/rw/elog/7", "/rw/motionsystem/mechunits/ROB_2/jointtarget", "/nope"}) {
+  for (const char* path :
+       {"/rw/nothing", "/rw/rapid/tasks/T_ROB9", "/rw/iosystem/signals/doNoSuchSignal",
+        "/fileservice/$HOME/missing.mod", "/rw/elog/7", "/rw/motionsystem/mechunits/ROB_2/jointtarget", "/nope"}) {
     auto r = rws.get(path);
     ASSERT_TRUE(r) << path;
     EXPECT_EQ(r->status, 404) << path;
@@ -226,7 +229,8 @@ TEST(ControllerEmulator, MastershipGuardsLoadmodAndResetpp) {
   EXPECT_EQ(b.post("/rw/mastership?action=request")->status, 403);  // held by a
   auto forbidden = b.post("/rw/rapid/tasks/T_ROB1?action=loadmod&json=1", load);
   EXPECT_EQ(forbidden->status, 403);
-  EXPECT_NE(nlohmann::json::parse(forbidden->body)["status"]["msg"].get<std::string>().find("Mastership"), std::string::npos);
+  EXPECT_NE(nlohmann::json::parse(forbidden->body)["status"]["msg"].get<std::string>().find("Mastership"),
+            std::string::npos);
   EXPECT_EQ(a.post("/rw/rapid/tasks/T_ROB1?action=loadmod", load)->status, 204);
   EXPECT_EQ(a.post("/rw/rapid/execution?action=resetpp")->status, 204);
   EXPECT_EQ(field(a.get("/rw/rapid/tasks/T_ROB1/modules?json=1")->body, "name"), "LAAM_PRINT");
@@ -277,10 +281,14 @@ TEST(ControllerEmulator, RunsAProgramAndStreamsEgm) {
   Rws rws(emu.start());
   ASSERT_EQ(rws.put("/fileservice/$HOME/LAAM_PRINT.mod", fixture("print_two_tracks.mod"))->status, 201);
   ASSERT_EQ(rws.post("/rw/mastership?action=request")->status, 204);
-  ASSERT_EQ(rws.post("/rw/rapid/tasks/T_ROB1?action=loadmod", "modulepath=$HOME/LAAM_PRINT.mod&replace=true")->status, 204);
+  ASSERT_EQ(rws.post("/rw/rapid/tasks/T_ROB1?action=loadmod", "modulepath=$HOME/LAAM_PRINT.mod&replace=true")->status,
+            204);
   ASSERT_EQ(rws.post("/rw/rapid/execution?action=resetpp")->status, 204);
   ASSERT_EQ(rws.post("/rw/mastership?action=release")->status, 204);
-  ASSERT_EQ(rws.post("/rw/rapid/execution?action=start", "regain=continue&execmode=continue&cycle=once&condition=none&stopatbp=disabled&alltaskbytsp=false")->status, 204);
+  ASSERT_EQ(rws.post("/rw/rapid/execution?action=start",
+                     "regain=continue&execmode=continue&cycle=once&condition=none&stopatbp=disabled&alltaskbytsp=false")
+                ->status,
+            204);
   EXPECT_EQ(field(rws.get("/rw/rapid/execution?json=1")->body, "ctrlexecstate"), "running");
 
   // EGM: consecutive sequence numbers, 4 ms controller time apart, 6 + 2 joints in degrees.
@@ -305,8 +313,9 @@ TEST(ControllerEmulator, RunsAProgramAndStreamsEgm) {
   }
   EXPECT_TRUE(saw_running);
   // Controller clock in EgmClock advances with tm (time scale does not change controller time).
-  const double dt_clock = (msg.feedback().time().sec() - first.feedback().time().sec()) +
-                          (static_cast<double>(msg.feedback().time().usec()) - static_cast<double>(first.feedback().time().usec())) * 1e-6;
+  const double dt_clock =
+      (msg.feedback().time().sec() - first.feedback().time().sec()) +
+      (static_cast<double>(msg.feedback().time().usec()) - static_cast<double>(first.feedback().time().usec())) * 1e-6;
   EXPECT_NEAR(dt_clock, (msg.header().tm() - first.header().tm()) * 1e-3, 2e-6);
 
   ASSERT_TRUE(waitStopped(rws, 30.0));
@@ -345,7 +354,8 @@ TEST(ControllerEmulator, EmergencyStopFault) {
   Rws rws(emu.start());
   ASSERT_EQ(rws.put("/fileservice/$HOME/LAAM_PRINT.mod", fixture("print_two_tracks.mod"))->status, 201);
   ASSERT_EQ(rws.post("/rw/mastership?action=request")->status, 204);
-  ASSERT_EQ(rws.post("/rw/rapid/tasks/T_ROB1?action=loadmod", "modulepath=$HOME/LAAM_PRINT.mod&replace=true")->status, 204);
+  ASSERT_EQ(rws.post("/rw/rapid/tasks/T_ROB1?action=loadmod", "modulepath=$HOME/LAAM_PRINT.mod&replace=true")->status,
+            204);
   ASSERT_EQ(rws.post("/rw/rapid/execution?action=resetpp")->status, 204);
   ASSERT_EQ(rws.post("/rw/rapid/execution?action=start", "regain=continue&execmode=continue&cycle=once")->status, 204);
   while (emu.controllerTime() < 0.6) std::this_thread::sleep_for(std::chrono::milliseconds(5));

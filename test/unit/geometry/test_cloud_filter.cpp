@@ -37,7 +37,8 @@ TEST(CloudFilter, VoxelGridReturnsCentroidPerVoxel) {
   ASSERT_EQ(out->size(), 2u);
   bool found = false;
   for (const auto& p : out->points)
-    if (std::abs(p.x - 0.0005f) < 1e-7 && std::abs(p.y - 0.0005f) < 1e-7 && std::abs(p.z - 0.0005f) < 1e-7) found = true;
+    if (std::abs(p.x - 0.0005f) < 1e-7 && std::abs(p.y - 0.0005f) < 1e-7 && std::abs(p.z - 0.0005f) < 1e-7)
+      found = true;
   EXPECT_TRUE(found) << "centroid of the eight points is (0.5, 0.5, 0.5) mm";
   EXPECT_THROW(voxelDownsample(c, 0.0), std::invalid_argument);
 }

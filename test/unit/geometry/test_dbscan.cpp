@@ -13,7 +13,7 @@ TEST(Dbscan, CoreBorderAndNoiseOnALine) {
   for (double x : {0.0, 1.0, 2.0, 3.0, 4.0, 10.0}) pts.emplace_back(x * 1e-3, 0.0);
   const DbscanResult r = dbscan(pts, {0.0011, 3});
   EXPECT_EQ(r.cluster_count, 1);
-  const std::vector<PointKind> kinds = {PointKind::Border, PointKind::Core, PointKind::Core,
+  const std::vector<PointKind> kinds = {PointKind::Border, PointKind::Core,   PointKind::Core,
                                         PointKind::Core,   PointKind::Border, PointKind::Noise};
   EXPECT_EQ(r.kinds, kinds);
   EXPECT_EQ(r.labels, (std::vector<int>{0, 0, 0, 0, 0, DbscanResult::kNoise}));

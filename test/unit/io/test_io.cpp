@@ -9,10 +9,10 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "laam_correction/io/cloud_io.hpp"
-#include "laam_correction/planner/deposition_region.hpp"
-#include "laam_correction/report/plan_image.hpp"
 #include "laam_correction/io/plan_json.hpp"
 #include "laam_correction/io/polygon_io.hpp"
+#include "laam_correction/planner/deposition_region.hpp"
+#include "laam_correction/report/plan_image.hpp"
 #include "laam_correction/twin/synthetic_surface.hpp"
 
 using namespace laam;
@@ -78,7 +78,8 @@ TEST(CloudIo, LevelingUndoesTiltYawAndOffset) {
   s.points_y = 60;
   Cloud::Ptr flat = syntheticSurface(s);
   Eigen::Affine3f T = Eigen::Translation3f(0.8f, -0.2f, 0.3f) * Eigen::AngleAxisf(0.3f, Eigen::Vector3f::UnitZ()) *
-                      Eigen::AngleAxisf(0.04f, Eigen::Vector3f::UnitX()) * Eigen::AngleAxisf(-0.025f, Eigen::Vector3f::UnitY());
+                      Eigen::AngleAxisf(0.04f, Eigen::Vector3f::UnitX()) *
+                      Eigen::AngleAxisf(-0.025f, Eigen::Vector3f::UnitY());
   Cloud moved;
   for (const auto& p : flat->points) {
     const Eigen::Vector3f q = T * p.getVector3fMap();
@@ -88,9 +89,12 @@ TEST(CloudIo, LevelingUndoesTiltYawAndOffset) {
   Cloud::Ptr lev = levelCloud(moved, &lr);
   float xmin = 1, xmax = -1, ymin = 1, ymax = -1, zmin = 1, zmax = -1;
   for (const auto& p : lev->points) {
-    xmin = std::min(xmin, p.x); xmax = std::max(xmax, p.x);
-    ymin = std::min(ymin, p.y); ymax = std::max(ymax, p.y);
-    zmin = std::min(zmin, p.z); zmax = std::max(zmax, p.z);
+    xmin = std::min(xmin, p.x);
+    xmax = std::max(xmax, p.x);
+    ymin = std::min(ymin, p.y);
+    ymax = std::max(ymax, p.y);
+    zmin = std::min(zmin, p.z);
+    zmax = std::max(zmax, p.z);
   }
   EXPECT_NEAR(zmin, 0.0, 1e-6);
   EXPECT_LT(zmax, 2e-5) << "a flat top stays flat after levelling";

@@ -68,7 +68,8 @@ TEST(LineSegmentation, LineCollinearWithAnEdgeStaysOff) {
 TEST(LineSegmentation, ExactJustAboveTheHoleEdge) {
   // The next double above 5: the line misses the hole, so it is laser-on across the section.
   const double y = std::nextafter(5.0, 6.0);
-  expectPieces(segmentLine({-20, y}, {20, y}, squareWithHole()), {{-20, -15, false}, {-15, 15, true}, {15, 20, false}}, 0);
+  expectPieces(segmentLine({-20, y}, {20, y}, squareWithHole()), {{-20, -15, false}, {-15, 15, true}, {15, 20, false}},
+               0);
   const double below = std::nextafter(5.0, 4.0);
   expectPieces(segmentLine({-20, below}, {20, below}, squareWithHole()),
                {{-20, -15, false}, {-15, -5, true}, {-5, 5, false}, {5, 15, true}, {15, 20, false}}, 0);

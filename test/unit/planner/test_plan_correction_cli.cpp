@@ -82,7 +82,8 @@ TEST(PlanCorrectionCli, MillimetreScanAndPolygonFile) {
     while (in >> x >> y >> z) out << x * 1e3 << ' ' << y * 1e3 << ' ' << z * 1e3 << '\n';
   }
   const std::string poly = dir() + "/section.json";
-  write(poly, R"({"unit": "mm", "outer": [[-15,-15],[15,-15],[15,15],[-15,15]], "holes": [[[-3,-3],[3,-3],[3,3],[-3,3]]]})");
+  write(poly,
+        R"({"unit": "mm", "outer": [[-15,-15],[15,-15],[15,15],[-15,15]], "holes": [[[-3,-3],[3,-3],[3,3],[-3,3]]]})");
   const std::string out = dir() + "/plan_mm.json";
   const CliRun r = runCli("--scan " + mm + " --unit mm --polygon " + poly + " --out " + out);
   ASSERT_EQ(r.code, 0) << r.err;

@@ -4,8 +4,8 @@
 // order and sign conventions their notebook does not record.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <sys/stat.h>
+#include <cstdlib>
 
 #include "laam_correction/io/cloud_io.hpp"
 #include "laam_correction/planner/correction_planner.hpp"
@@ -79,8 +79,10 @@ void runScan(const std::string& name, double sx, double sy) {
     // No nominal cross-section recorded: the rectangle fitted around the levelled part.
     float x0 = 1, x1 = -1, y0 = 1, y1 = -1;
     for (const auto& p : cloud->points) {
-      x0 = std::min(x0, p.x); x1 = std::max(x1, p.x);
-      y0 = std::min(y0, p.y); y1 = std::max(y1, p.y);
+      x0 = std::min(x0, p.x);
+      x1 = std::max(x1, p.x);
+      y0 = std::min(y0, p.y);
+      y1 = std::max(y1, p.y);
     }
     section = makeRectangle(0.5 * (x0 + x1), 0.5 * (y0 + y1), x1 - x0, y1 - y0);
   }
@@ -93,9 +95,10 @@ void runScan(const std::string& name, double sx, double sy) {
   EXPECT_EQ(static_cast<int>(plan.layers.size()), correctionLayerCount(plan.delta_h, params.layer_height));
   const Check c = checkPlan(plan);
   EXPECT_GT(c.laser_on_segments, 10);
-  std::printf("%s: %zu points, delta h %.3f mm, %zu correction layers, %d laser-on segments, %d samples checked, %.1f ms\n",
-              name.c_str(), raw->size(), plan.delta_h * 1e3, plan.layers.size(), c.laser_on_segments, c.samples,
-              plan.times.total * 1e3);
+  std::printf(
+      "%s: %zu points, delta h %.3f mm, %zu correction layers, %d laser-on segments, %d samples checked, %.1f ms\n",
+      name.c_str(), raw->size(), plan.delta_h * 1e3, plan.layers.size(), c.laser_on_segments, c.samples,
+      plan.times.total * 1e3);
   // A higher plane has more of the surface below it to fill (up to clustering noise).
   for (std::size_t k = 1; k < plan.layers.size(); ++k)
     EXPECT_GE(plan.layers[k].region_area, plan.layers[k - 1].region_area - 0.05 * area(section));

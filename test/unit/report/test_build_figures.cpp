@@ -108,15 +108,16 @@ std::string writeBuild(const std::string& name, bool correction, bool complete =
     reports.push_back(r);
   }
   if (complete)
-    writeJson(d + "/summary.json", {{"success", true},
-                                    {"message", "done"},
-                                    {"cycles", reports},
-                                    {"nominal_layers", 8},
-                                    {"correction_layers", correction ? 3 : 0},
-                                    {"final_height_m", 0.004123},
-                                    {"height_error_m", 0.000123},
-                                    {"volume_error_m3", correction ? 1.2346e-7 : 6.789e-7},
-                                    {"section", {{"centre_m", {kCentre.x(), kCentre.y()}}, {"size_m", {kSize.x(), kSize.y()}}}}});
+    writeJson(d + "/summary.json",
+              {{"success", true},
+               {"message", "done"},
+               {"cycles", reports},
+               {"nominal_layers", 8},
+               {"correction_layers", correction ? 3 : 0},
+               {"final_height_m", 0.004123},
+               {"height_error_m", 0.000123},
+               {"volume_error_m3", correction ? 1.2346e-7 : 6.789e-7},
+               {"section", {{"centre_m", {kCentre.x(), kCentre.y()}}, {"size_m", {kSize.x(), kSize.y()}}}}});
   return d;
 }
 
@@ -250,8 +251,8 @@ TEST(BuildFigures, SurfacesPerCycleShowTheScansInTheirColours) {
   };
   for (int r = 0; r < 2; ++r)
     for (int c = 0; c < 2; ++c) {
-      EXPECT_FALSE(isWhite(pixel(r, c, 0.0, 0.0))) << r << c;     // the part
-      EXPECT_FALSE(isWhite(pixel(r, c, 0.0055, 0.0))) << r << c;  // the substrate rim
+      EXPECT_FALSE(isWhite(pixel(r, c, 0.0, 0.0))) << r << c;       // the part
+      EXPECT_FALSE(isWhite(pixel(r, c, 0.0055, 0.0))) << r << c;    // the substrate rim
       EXPECT_TRUE(isWhite(pixel(r, c, 0.0075, 0.0075))) << r << c;  // never scanned
     }
   // Corrected build, centre +1.5 mm above the nominal top: the red end of the scale; the open

@@ -40,10 +40,13 @@ TEST(ExperimentReport, TableNamesTheBlockAndEveryShownBuild) {
   r.open_loop = flatRun(228.3e-9);
   r.strategy = flatRun(100.0e-9);
   const std::string t = formatExperimentReport(twoLayers(), r);
-  EXPECT_EQ(t.rfind("\nThe paper's block (30 x 30 x 1 mm, 2 layers of 0.5 mm, scans every 2 layers), twin seed 1\n\n", 0),
-            0u);
-  EXPECT_NE(t.find("integrated absolute volume error (mm^3)         1767.6       228.3       334.1         nan       100.0\n"),
-            std::string::npos);
+  EXPECT_EQ(
+      t.rfind("\nThe paper's block (30 x 30 x 1 mm, 2 layers of 0.5 mm, scans every 2 layers), twin seed 1\n\n", 0),
+      0u);
+  EXPECT_NE(
+      t.find(
+          "integrated absolute volume error (mm^3)         1767.6       228.3       334.1         nan       100.0\n"),
+      std::string::npos);
   EXPECT_NE(t.find("\nopen loop: cycle | n_i |"), std::string::npos);
   EXPECT_NE(t.find("\nstrategy: cycle | n_i |"), std::string::npos);
   EXPECT_EQ(t.find("\npaper corr.: cycle"), std::string::npos);  // not shown

@@ -30,12 +30,14 @@ TEST(PlanSummary, LinesForPointsDeltaHLayersTimeAndWarnings) {
   p.times.total = 0.150;
   p.times.filter = 0.050;
   p.warnings = {"something odd"};
-  EXPECT_EQ(formatPlanSummary(p),
-            "points: 100 read, 2 non-finite dropped, 90 after voxel grid, 3 outliers removed, 80 inside the cross-section\n"
-            "delta h = 1.700 mm (z -0.500 .. 1.200 mm), h = 0.500 mm -> correction required\n"
-            "  layer 1: z_ref 0.000 mm, 40 points above, 0 clusters, region 52.7 mm^2, laser-on 10.0 mm, laser-off 0.0 mm, 1 segments\n"
-            "planning time: 150.0 ms total (filter 50.0 ms, 100.0 ms per correction layer; paper: 3060 ms)\n"
-            "warning: something odd\n");
+  EXPECT_EQ(
+      formatPlanSummary(p),
+      "points: 100 read, 2 non-finite dropped, 90 after voxel grid, 3 outliers removed, 80 inside the cross-section\n"
+      "delta h = 1.700 mm (z -0.500 .. 1.200 mm), h = 0.500 mm -> correction required\n"
+      "  layer 1: z_ref 0.000 mm, 40 points above, 0 clusters, region 52.7 mm^2, laser-on 10.0 mm, laser-off 0.0 mm, 1 "
+      "segments\n"
+      "planning time: 150.0 ms total (filter 50.0 ms, 100.0 ms per correction layer; paper: 3060 ms)\n"
+      "warning: something odd\n");
   p.layers.clear();
   p.correct = false;
   p.warnings.clear();

@@ -211,7 +211,7 @@ TEST(PlanMarkers, ClearFirstThenSectionAndToolPath) {
       EXPECT_EQ(m.points.size(), section.outer.vertices.size() + 1);  // closed
       EXPECT_DOUBLE_EQ(m.points.front().z, plan.z_max);
     }
-    if (m.ns == "laser_on") EXPECT_EQ(m.points.size(), 4u);   // two segments, two ends each
+    if (m.ns == "laser_on") EXPECT_EQ(m.points.size(), 4u);  // two segments, two ends each
     if (m.ns == "laser_off") EXPECT_EQ(m.points.size(), 2u);
   }
   EXPECT_EQ(ns, (std::set<std::string>{"cross_section", "laser_on", "laser_off"}));

@@ -123,7 +123,7 @@ TEST(PlannerParamsBox, FollowsThePlannerUnlessEdited) {
   auto* voxel = child<QDoubleSpinBox>(&box, "param_voxel_size");
   auto* apply = child<QPushButton>(&box, "apply_parameters");
   EXPECT_NEAR(voxel->value(), 0.3, 1e-9);  // default 0.0003 m shown in mm
-  EXPECT_FALSE(voxel->isEnabled());         // no planner yet
+  EXPECT_FALSE(voxel->isEnabled());        // no planner yet
 
   const QStringList missing = box.declare({"voxel_size"}, {{"voxel_size", {0.0, 0.01}}});
   EXPECT_EQ(missing, QStringList{"dbscan_min_pts"});

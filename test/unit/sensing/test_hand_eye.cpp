@@ -19,7 +19,9 @@ using namespace laam;
 namespace {
 
 // config/hand_eye.yaml: tool0 -> scancontrol = (0.267, 0.080, 0), rpy (0, 90 deg, 0).
-Pose trueHandEye() { return makePose(Eigen::Vector3d(0.267, 0.080, 0.0), 0.0, 0.7071067811865476, 0.0, 0.7071067811865476); }
+Pose trueHandEye() {
+  return makePose(Eigen::Vector3d(0.267, 0.080, 0.0), 0.0, 0.7071067811865476, 0.0, 0.7071067811865476);
+}
 
 Eigen::Matrix3d rot(double rx, double ry, double rz) {
   return (Eigen::AngleAxisd(rz, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(ry, Eigen::Vector3d::UnitY()) *
@@ -253,7 +255,8 @@ std::vector<SphereProfile> sphereProfiles(const std::vector<Eigen::Vector3d>& ti
     // equator hit the vertical "wall" of the height field there. Such points do not exist on a
     // real sphere, so they are removed (a real scan would show the sphere there instead).
     for (std::size_t i = 0; i < prof.z.size(); ++i) {
-      if (std::isfinite(prof.z[i]) && (T_R_S * Eigen::Vector3d(prof.x[i], 0, prof.z[i])).z() < kSphere.z() + 1e-4) continue;
+      if (std::isfinite(prof.z[i]) && (T_R_S * Eigen::Vector3d(prof.x[i], 0, prof.z[i])).z() < kSphere.z() + 1e-4)
+        continue;
       sp_out.xz.emplace_back(prof.x[i], prof.z[i]);
     }
     out.push_back(sp_out);
@@ -334,8 +337,9 @@ TEST(HandEyeCalibration, CommandLineTool) {
     for (const auto& s : prof) {
       const Eigen::Quaterniond q(s.T_R_E.linear());
       nlohmann::json e;
-      e["flange_pose"] = {{"translation_m", {s.T_R_E.translation().x(), s.T_R_E.translation().y(), s.T_R_E.translation().z()}},
-                          {"rotation_xyzw", {q.x(), q.y(), q.z(), q.w()}}};
+      e["flange_pose"] = {
+          {"translation_m", {s.T_R_E.translation().x(), s.T_R_E.translation().y(), s.T_R_E.translation().z()}},
+          {"rotation_xyzw", {q.x(), q.y(), q.z(), q.w()}}};
       nlohmann::json pts = nlohmann::json::array();
       for (const auto& p : s.xz)
         if (p.allFinite()) pts.push_back({p.x(), p.y()});

@@ -40,7 +40,7 @@ TEST(HeightGrid, SizeAndBilinearSample) {
   g.at(10, 5) = 1.5f;
   EXPECT_NEAR(g.sample(0.0, 0.0005), 1.5, 1e-6);
   EXPECT_NEAR(g.sample(0.00005, 0.0005), 1.0, 1e-6);  // half way to a 0.5 neighbour
-  EXPECT_NEAR(g.sample(1.0, 1.0), 0.5, 1e-6);          // clamped outside
+  EXPECT_NEAR(g.sample(1.0, 1.0), 0.5, 1e-6);         // clamped outside
   EXPECT_THROW(makeHeightGrid(0, 0, 0, 1, 1e-4), std::invalid_argument);
   EXPECT_THROW(makeHeightGrid(0, 1, 0, 1, 0.0), std::invalid_argument);
 }
@@ -241,9 +241,9 @@ TEST(OpenLoopBuild, PaperUncorrectedPartVolumeErrorAndSaddle) {
   EXPECT_NEAR(r.nominal_volume, 14400e-9, 1e-12);
   const HeightGrid& g = r.map;
   const double centre = meanIn(g, -0.003, 0.003, -0.003, 0.003);
-  const double track_ends = meanIn(g, -0.010, 0.010, 0.013, 0.0145);    // where the robot slows
+  const double track_ends = meanIn(g, -0.010, 0.010, 0.013, 0.0145);  // where the robot slows
   const double track_ends2 = meanIn(g, -0.010, 0.010, -0.0145, -0.013);
-  const double sides = meanIn(g, 0.013, 0.0145, -0.010, 0.010);          // first / last tracks
+  const double sides = meanIn(g, 0.013, 0.0145, -0.010, 0.010);  // first / last tracks
   const double sides2 = meanIn(g, -0.0145, -0.013, -0.010, 0.010);
   // Mean height near the nominal 16 mm, rising toward the track ends, falling toward the sides.
   // (Pool levelling spreads the track-end build-up over the melt pool: ~0.35 mm in these bands.)

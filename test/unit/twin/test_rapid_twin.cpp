@@ -37,9 +37,9 @@ TEST(RapidTwin, TrackDepositsAlongItsLengthForItsDuration) {
   const double on_time = twin.depositedVolume() / nominalDepositionRate(quiet());
   EXPECT_GT(on_time, 1.0);
   EXPECT_LT(on_time, 1.06);
-  EXPECT_GT(heightAt(twin.map(), 0.0, 0.0), 1e-4);     // m, material on the track
-  EXPECT_LT(heightAt(twin.map(), 0.0, 0.004), 1e-6);   // none 4 mm beside it (beam 2 mm)
-  EXPECT_LT(heightAt(twin.map(), 0.014, 0.0), 1e-6);   // none beyond the end
+  EXPECT_GT(heightAt(twin.map(), 0.0, 0.0), 1e-4);    // m, material on the track
+  EXPECT_LT(heightAt(twin.map(), 0.0, 0.004), 1e-6);  // none 4 mm beside it (beam 2 mm)
+  EXPECT_LT(heightAt(twin.map(), 0.014, 0.0), 1e-6);  // none beyond the end
   EXPECT_EQ(task->output(motion.program.laser_output), 0);
 
   // Fine points (the cell's default): also the stop at the end (20 ms) and both dwells (2 x 25 ms).
@@ -105,7 +105,8 @@ TEST(RapidTwin, FinePointProgramBuildsWhatTheMotionProfileModelBuilds) {
   // at both ends of every track); the RAPID program with fine-point switching on the emulated
   // controller (0.5 m/s^2, 25 ms settle) must build the same layer.
   DepositionParams p;  // with heat and noise: the calibrated model
-  DepositionTwin a(makeHeightGrid(-0.02, 0.02, -0.02, 0.02, 1e-4), p), b(makeHeightGrid(-0.02, 0.02, -0.02, 0.02, 1e-4), p);
+  DepositionTwin a(makeHeightGrid(-0.02, 0.02, -0.02, 0.02, 1e-4), p),
+      b(makeHeightGrid(-0.02, 0.02, -0.02, 0.02, 1e-4), p);
   OpenLoopBuild build;
   build.section = makeRectangle(0, 0, 0.020, 0.020);
   const ToolPath layer = nominalLayer(build, 0);

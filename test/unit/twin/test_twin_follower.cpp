@@ -64,7 +64,7 @@ TEST(TwinFollower, LateEventSetsTheStateFromThenOn) {
   TwinFollower f(twin.get(), 0.1);
   f.laserEvent(0.0, true);
   for (int k = 0; k <= 30; ++k) f.sample(0.02 * k, along(0.02 * k));  // deposited up to 0.58 s
-  f.laserEvent(0.2, false);                                         // far too late
+  f.laserEvent(0.2, false);                                           // far too late
   EXPECT_EQ(f.lateEvents(), 1);
   const double before = twin->depositedVolume();
   for (int k = 31; k <= 40; ++k) f.sample(0.02 * k, along(0.02 * k));

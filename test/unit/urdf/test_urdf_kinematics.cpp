@@ -16,13 +16,13 @@
 
 #include <gtest/gtest.h>
 
+#include <urdf_parser/urdf_parser.h>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/frames.hpp>
 #include <kdl/jntarray.hpp>
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
-#include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -85,8 +85,7 @@ class UrdfKinematics : public ::testing::Test {
   }
 
   // Frame of the segment (link) named `link` in chain `c` for joint values `q`.
-  static KDL::Frame fkToLink(const KDL::Chain& c, const KDL::JntArray& q,
-                             const std::string& link) {
+  static KDL::Frame fkToLink(const KDL::Chain& c, const KDL::JntArray& q, const std::string& link) {
     int seg_nr = -1;
     for (unsigned i = 0; i < c.getNrOfSegments(); ++i) {
       if (c.getSegment(i).getName() == link) seg_nr = static_cast<int>(i) + 1;
@@ -100,8 +99,7 @@ class UrdfKinematics : public ::testing::Test {
   }
 
   // Robot joint vector from ABB axis angles in degrees.
-  static KDL::JntArray abbAxes(double a1, double a2, double a3, double a4, double a5,
-                               double a6) {
+  static KDL::JntArray abbAxes(double a1, double a2, double a3, double a4, double a5, double a6) {
     KDL::JntArray q(6);
     const double a[6] = {a1, a2, a3, a4, a5, a6};
     for (int i = 0; i < 6; ++i) q(i) = a[i] * kDeg;
@@ -124,8 +122,7 @@ urdf::ModelInterfaceSharedPtr UrdfKinematics::model_;
 TEST_F(UrdfKinematics, RobotChainHasSixJointsInOrder) {
   const KDL::Chain c = chain("base_link", "tool0");
   ASSERT_EQ(c.getNrOfJoints(), 6u);
-  const std::vector<std::string> expected = {"joint_1", "joint_2", "joint_3",
-                                             "joint_4", "joint_5", "joint_6"};
+  const std::vector<std::string> expected = {"joint_1", "joint_2", "joint_3", "joint_4", "joint_5", "joint_6"};
   EXPECT_EQ(jointNames(c), expected);
 }
 
@@ -269,10 +266,9 @@ TEST_F(UrdfKinematics, PositionerChainToWorkpiece) {
 }
 
 TEST_F(UrdfKinematics, RequiredFramesExist) {
-  for (const char* name : {"world", "base_link", "link_1", "link_2", "link_3", "link_4",
-                           "link_5", "link_6", "tool0", "laser_tcp", "scancontrol",
-                           "positioner_base", "positioner_tilt", "positioner_turntable",
-                           "workpiece"}) {
+  for (const char* name :
+       {"world", "base_link", "link_1", "link_2", "link_3", "link_4", "link_5", "link_6", "tool0", "laser_tcp",
+        "scancontrol", "positioner_base", "positioner_tilt", "positioner_turntable", "workpiece"}) {
     EXPECT_TRUE(model_->getLink(name) != nullptr) << "link " << name << " missing";
   }
 }

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "laam_correction/geometry/geometry_types.hpp"
 #include "laam_correction/abb/rapid/rapid_writer.hpp"
+#include "laam_correction/geometry/geometry_types.hpp"
 #include "laam_correction/planner/toolpath.hpp"
 
 namespace laam {
@@ -26,10 +26,10 @@ namespace laam {
 struct ProgramLimits {
   Point3 envelope_min = Point3(-0.25, -0.25, -0.01);  // m, workpiece frame
   Point3 envelope_max = Point3(0.25, 0.25, 0.30);     // m, workpiece frame
-  double min_speed = 1e-3;             // m/s, every segment
-  double max_deposition_speed = 0.05;  // m/s, laser-on segments (Table 1 prints at 0.02)
-  double max_travel_speed = 0.25;      // m/s, laser-off segments and travel moves
-  std::size_t max_segments = 100000;   // segments in one request
+  double min_speed = 1e-3;                            // m/s, every segment
+  double max_deposition_speed = 0.05;                 // m/s, laser-on segments (Table 1 prints at 0.02)
+  double max_travel_speed = 0.25;                     // m/s, laser-off segments and travel moves
+  std::size_t max_segments = 100000;                  // segments in one request
 };
 
 /// Outcome of a check: ok, or the first violation as one sentence.
@@ -46,12 +46,11 @@ void checkProgramLimits(const ProgramLimits& limits);
 /// A print tool path: envelope, speeds, non-empty, at least one laser-on segment.
 ValidationResult validatePrintPath(const ToolPath& path, const ProgramLimits& limits);
 /// Scan passes: envelope, scan speed, no laser at all (`path` segments are the passes).
-ValidationResult validateScanPath(const ToolPath& path, double scan_speed,
-                                  const ProgramLimits& limits);
+ValidationResult validateScanPath(const ToolPath& path, double scan_speed, const ProgramLimits& limits);
 /// The approach / retract points the generator adds must be inside the envelope too.
 // They lie approach_height / retract_height above the first / last target.
-ValidationResult validateApproachRetract(const ToolPath& path, double approach_height,
-                                         double retract_height, const ProgramLimits& limits);
+ValidationResult validateApproachRetract(const ToolPath& path, double approach_height, double retract_height,
+                                         const ProgramLimits& limits);
 
 /// Number of deposition tracks the RAPID writer makes of `path`.
 // docs/rapid.md: maximal runs of

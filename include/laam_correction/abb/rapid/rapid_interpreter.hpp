@@ -107,10 +107,10 @@ struct Statement {
   Kind kind = Kind::Call;
   std::string name;  // instruction, procedure, or assigned variable
   std::vector<Argument> args;
-  ExprPtr condition;                          // If / While; For: from; Assign: value
-  ExprPtr to, step;                           // For
-  std::string loop_var;                       // For
-  std::vector<Statement> body, else_body;     // If / For / While
+  ExprPtr condition;                       // If / While; For: from; Assign: value
+  ExprPtr to, step;                        // For
+  std::string loop_var;                    // For
+  std::vector<Statement> body, else_body;  // If / For / While
   std::vector<std::pair<ExprPtr, std::vector<Statement>>> elseifs;
   int line = 0;
 };
@@ -175,13 +175,13 @@ class RapidProgram {
 
 /// Controller / cell model used by the interpreter.
 struct MotionConfig {
-  double tcp_acceleration = 1.0;       // m/s^2, path acceleration of MoveL / TriggL
-  double joint_ramp_time = 0.15;       // s, acceleration time of MoveJ / MoveAbsJ profiles
-  double settle_time = 0.02;           // s, standstill settling at a fine point
+  double tcp_acceleration = 1.0;  // m/s^2, path acceleration of MoveL / TriggL
+  double joint_ramp_time = 0.15;  // s, acceleration time of MoveJ / MoveAbsJ profiles
+  double settle_time = 0.02;      // s, standstill settling at a fine point
   std::array<double, 6> joint_speed_limits = {2.617994, 2.094395, 2.094395,
                                               3.926991, 4.363323, 5.759587};  // rad/s (URDF)
-  std::array<double, 2> positioner_speed_limits = {2.617994, 3.141593};          // rad/s
-  Irb4400Joints initial_joints = {0.0, 0.0, 0.0, 0.0, 0.5235988, 0.0};          // rad
+  std::array<double, 2> positioner_speed_limits = {2.617994, 3.141593};       // rad/s
+  Irb4400Joints initial_joints = {0.0, 0.0, 0.0, 0.0, 0.5235988, 0.0};        // rad
 };
 
 /// A change of a digital output.
@@ -286,13 +286,14 @@ class RapidTask {
   bool stop_requested_ = false;
   bool program_done_ = false;
   double time_ = 0.0;
-  double acc_factor_ = 1.0;      // AccSet Acc / 100
-  double vel_override_ = 1.0;    // VelSet Override / 100
-  double vel_max_ = 1e9;         // VelSet Max, m/s
+  double acc_factor_ = 1.0;    // AccSet Acc / 100
+  double vel_override_ = 1.0;  // VelSet Override / 100
+  double vel_max_ = 1e9;       // VelSet Max, m/s
   Irb4400Joints joints_{};
   std::array<double, 2> positioner_{0.0, 0.0};
   Eigen::Isometry3d active_tool_ = Eigen::Isometry3d::Identity();  // TCP in RAPID tool0, m
-  Eigen::Isometry3d active_wobj_ = Eigen::Isometry3d::Identity();  // wobj frame in world at the current positioner angles
+  Eigen::Isometry3d active_wobj_ =
+      Eigen::Isometry3d::Identity();  // wobj frame in world at the current positioner angles
   std::optional<Value> active_wobj_value_;
   Value loop_value_;  // value of a FOR variable handed out by lookup()
 };

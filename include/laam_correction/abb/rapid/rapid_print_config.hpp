@@ -67,7 +67,8 @@ void readRapidPrintOptions(Source& src, RapidPrintOptions& o, const std::string&
   readScalar(src, "laser_output", o.laser_output);
   // "trigger": TriggL switches at path positions, flying track ends; "fine_points": SetDO at
   // standstill, a fine point and a dwell at both track ends (docs/rapid.md).
-  std::string switching = o.laser_switching == RapidPrintOptions::LaserSwitching::FinePoints ? "fine_points" : "trigger";
+  std::string switching =
+      o.laser_switching == RapidPrintOptions::LaserSwitching::FinePoints ? "fine_points" : "trigger";
   readScalar(src, "laser_switching", switching);
   if (switching == "fine_points")
     o.laser_switching = RapidPrintOptions::LaserSwitching::FinePoints;
@@ -78,9 +79,9 @@ void readRapidPrintOptions(Source& src, RapidPrintOptions& o, const std::string&
   readScalar(src, "fine_point_dwell", o.fine_point_dwell);  // s
   // Tool and work object (ABB conventions: positions in ABB's tool0, z = flange normal).
   o.tool.head_offset = readVector3(src, "tool_offset", o.tool.head_offset, who);  // m
-  readScalar(src, "tool_standoff", o.tool.standoff);                            // m
+  readScalar(src, "tool_standoff", o.tool.standoff);                              // m
   o.tool.orientation = readQuaternion(src, "tool_orientation", o.tool.orientation, who);
-  readScalar(src, "tool_mass", o.tool.mass);                                                // kg
+  readScalar(src, "tool_mass", o.tool.mass);                                               // kg
   o.tool.centre_of_gravity = readVector3(src, "tool_cog", o.tool.centre_of_gravity, who);  // m, ABB tool0
   o.tool.inertia = readVector3(src, "tool_inertia", o.tool.inertia, who);                  // kg m^2
   o.wobj.oframe.position = readVector3(src, "wobj_oframe", o.wobj.oframe.position, who);   // m

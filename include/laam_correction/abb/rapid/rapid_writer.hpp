@@ -35,7 +35,7 @@ struct RapidModule {
 // Position in metres and orientation as a unit quaternion (Eigen order w,x,y,z; it is
 // written as RAPID [q1,q2,q3,q4] = [w,x,y,z]). The quaternion is normalised on output.
 struct RapidFrame {
-  Point3 position = Point3::Zero();                                // m
+  Point3 position = Point3::Zero();                                 // m
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // unitless
 };
 
@@ -81,20 +81,20 @@ struct RapidTargetOptions {
 
 /// Settings shared by the print and the scan program.
 struct RapidCommonOptions {
-  std::string module_name = "LAAM_PRINT";     // first module; further ones get _M002, _M003, ...
-  std::string routine_prefix = "laamTrack";   // routines <prefix>_0001, <prefix>_0002, ...
-  std::string comment;                        // optional free text for the module header
+  std::string module_name = "LAAM_PRINT";    // first module; further ones get _M002, _M003, ...
+  std::string routine_prefix = "laamTrack";  // routines <prefix>_0001, <prefix>_0002, ...
+  std::string comment;                       // optional free text for the module header
   RapidToolOptions tool;
   RapidWorkObjectOptions wobj;
   RapidTargetOptions target;
-  double travel_speed = 0.05;     // m/s: approach, retract and every laser-off (travel) move
-  std::string zone = "z1";        // zonedata for every move the fine rule does not make `fine`
-  double approach_height = 0.05;  // m: safe point this far above (+z wobj) the first target
-  double retract_height = 0.05;   // m: retract point this far above the last target
-  bool conf_monitoring = false;   // false: ConfJ\Off + ConfL\Off (confdata is only a hint)
-  std::string laser_output = "doLaserOn";  // digital output that switches the laser
-  std::size_t max_targets_per_routine = 500;   // move instructions (= targets) per routine
-  std::size_t max_targets_per_module = 2000;   // robtarget declarations per module
+  double travel_speed = 0.05;                 // m/s: approach, retract and every laser-off (travel) move
+  std::string zone = "z1";                    // zonedata for every move the fine rule does not make `fine`
+  double approach_height = 0.05;              // m: safe point this far above (+z wobj) the first target
+  double retract_height = 0.05;               // m: retract point this far above the last target
+  bool conf_monitoring = false;               // false: ConfJ\Off + ConfL\Off (confdata is only a hint)
+  std::string laser_output = "doLaserOn";     // digital output that switches the laser
+  std::size_t max_targets_per_routine = 500;  // move instructions (= targets) per routine
+  std::size_t max_targets_per_module = 2000;  // robtarget declarations per module
 };
 
 /// Settings of the print program: laser lags and switching, process outputs.
@@ -135,14 +135,13 @@ struct ScanPass {
 struct RapidScanOptions : RapidCommonOptions {
   /// Scan defaults: module LAAM_SCAN, routines laamScan_*, tool tLaamScanner, stand-off 0.
   RapidScanOptions();
-  double scan_speed = 0.02;                      // m/s along every pass
+  double scan_speed = 0.02;                           // m/s along every pass
   std::string scan_trigger_output = "doScanTrigger";  // 1 during a pass, 0 otherwise
 };
 
 /// Print program: main() in the first module, track routines in that and further modules.
 // Laser-on segments move at their own speed; see docs/rapid.md. Throws std::invalid_argument.
-std::vector<RapidModule> generateRapidPrintProgram(const ToolPath& path,
-                                                   const RapidPrintOptions& options = {});
+std::vector<RapidModule> generateRapidPrintProgram(const ToolPath& path, const RapidPrintOptions& options = {});
 
 /// Scan program: the sensor sweeps every pass at scan_speed with the scan trigger on.
 // Sweeps the sensor over `passes` in order at scan_speed, scan trigger on during
@@ -159,8 +158,7 @@ std::string makeRapidProgramFile(const std::vector<RapidModule>& modules);
 // Writes every module to `<directory>/<name>.mod` and the program file to
 // `<directory>/<program_name>.pgf`; returns the written paths (program file last). The
 // directory must exist. Throws std::invalid_argument (bad name) or std::runtime_error (I/O).
-std::vector<std::string> writeRapidProgram(const std::vector<RapidModule>& modules,
-                                           const std::string& directory,
+std::vector<std::string> writeRapidProgram(const std::vector<RapidModule>& modules, const std::string& directory,
                                            const std::string& program_name);
 
 }  // namespace laam

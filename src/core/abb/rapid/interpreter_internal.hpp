@@ -59,8 +59,8 @@ Eigen::Isometry3d poseFromValue(const Value& pose);
 // --- static checking (rapid_checker.cpp) --------------------------------------------------------
 // Types and references of module `index` against all `modules`; `strict` also refuses
 // unresolved references (link time). Throws RapidError naming the module and line.
-void checkModule(const std::vector<Module>& modules, std::size_t index,
-                 const std::vector<std::string>& signals, bool strict);
+void checkModule(const std::vector<Module>& modules, std::size_t index, const std::vector<std::string>& signals,
+                 bool strict);
 
 }  // namespace detail
 
@@ -94,10 +94,10 @@ struct RapidTask::Motion {
   Value wobj;
   std::array<double, 2> pos_start{}, pos_end{};
   Irb4400Joints q_start{}, q_end{};
-  double length = 0;   // path units: m (TCP), rad (reorientation) or s (joint moves)
-  double v_max = 0;    // path units / s
-  double accel = 0;    // path units / s^2
-  double v_end = 0;    // path units / s at the end point (0 at fine points)
+  double length = 0;  // path units: m (TCP), rad (reorientation) or s (joint moves)
+  double v_max = 0;   // path units / s
+  double accel = 0;   // path units / s^2
+  double v_end = 0;   // path units / s at the end point (0 at fine points)
   bool fine = true;
   double zone_radius = 0;  // m
   Eigen::Vector3d dir_start = Eigen::Vector3d::Zero(), dir_end = Eigen::Vector3d::Zero();
@@ -122,7 +122,8 @@ struct RapidTask::Motion {
   Eigen::Isometry3d objectPoseAt(double u) const {  // Linear motions: TCP in the object frame
     Eigen::Isometry3d obj = Eigen::Isometry3d::Identity();
     obj.translation() = start_obj.translation() + u * (end_obj.translation() - start_obj.translation());
-    obj.linear() = Eigen::Quaterniond(start_obj.linear()).slerp(u, Eigen::Quaterniond(end_obj.linear())).toRotationMatrix();
+    obj.linear() =
+        Eigen::Quaterniond(start_obj.linear()).slerp(u, Eigen::Quaterniond(end_obj.linear())).toRotationMatrix();
     return obj;
   }
 };

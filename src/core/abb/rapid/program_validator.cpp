@@ -26,38 +26,33 @@ std::string fmt(double v, int decimals = 4) {
   return s.str();
 }
 
-std::string pointText(const Point3& p) {
-  return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ", " + fmt(p.z()) + ") m";
-}
+std::string pointText(const Point3& p) { return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ", " + fmt(p.z()) + ") m"; }
 
 ValidationResult checkPoint(const Point3& p, const std::string& what, const ProgramLimits& l) {
   if (!p.allFinite()) return reject(what + " is not finite");
   static const char* axis = "xyz";
   for (int i = 0; i < 3; ++i) {
     if (p[i] < l.envelope_min[i] || p[i] > l.envelope_max[i]) {
-      return reject(what + " " + pointText(p) + " is outside the work envelope: " + axis[i] +
-                    " must be in [" + fmt(l.envelope_min[i]) + ", " + fmt(l.envelope_max[i]) +
-                    "] m");
+      return reject(what + " " + pointText(p) + " is outside the work envelope: " + axis[i] + " must be in [" +
+                    fmt(l.envelope_min[i]) + ", " + fmt(l.envelope_max[i]) + "] m");
     }
   }
   return {};
 }
 
-ValidationResult checkSpeed(double v, double max, const std::string& what,
-                            const ProgramLimits& l) {
+ValidationResult checkSpeed(double v, double max, const std::string& what, const ProgramLimits& l) {
   if (!std::isfinite(v)) return reject(what + " speed is not finite");
-  if (v < l.min_speed) return reject(what + " speed " + fmt(v) + " m/s is below the minimum " +
-                                     fmt(l.min_speed) + " m/s");
-  if (v > max) return reject(what + " speed " + fmt(v) + " m/s exceeds the limit " + fmt(max) +
-                             " m/s");
+  if (v < l.min_speed)
+    return reject(what + " speed " + fmt(v) + " m/s is below the minimum " + fmt(l.min_speed) + " m/s");
+  if (v > max) return reject(what + " speed " + fmt(v) + " m/s exceeds the limit " + fmt(max) + " m/s");
   return {};
 }
 
 ValidationResult checkSegments(const ToolPath& path, const ProgramLimits& l) {
   if (path.segments.empty()) return reject("the program has no segments");
   if (path.segments.size() > l.max_segments) {
-    return reject("the program has " + std::to_string(path.segments.size()) +
-                  " segments, more than the limit " + std::to_string(l.max_segments));
+    return reject("the program has " + std::to_string(path.segments.size()) + " segments, more than the limit " +
+                  std::to_string(l.max_segments));
   }
   for (std::size_t i = 0; i < path.segments.size(); ++i) {
     const ToolSegment& s = path.segments[i];
@@ -76,8 +71,7 @@ void checkProgramLimits(const ProgramLimits& l) {
   for (int i = 0; i < 3; ++i)
     if (!(l.envelope_min[i] < l.envelope_max[i]))
       throw std::invalid_argument("work envelope min must be below max on every axis");
-  if (!(l.min_speed > 0.0) || !(l.max_deposition_speed >= l.min_speed) ||
-      !(l.max_travel_speed >= l.min_speed))
+  if (!(l.min_speed > 0.0) || !(l.max_deposition_speed >= l.min_speed) || !(l.max_travel_speed >= l.min_speed))
     throw std::invalid_argument("speed limits must satisfy 0 < min_speed <= max speeds");
   if (l.max_segments == 0) throw std::invalid_argument("max_segments must be > 0");
 }
@@ -88,8 +82,7 @@ ValidationResult validatePrintPath(const ToolPath& path, const ProgramLimits& l)
   for (std::size_t i = 0; i < path.segments.size(); ++i) {
     const ToolSegment& s = path.segments[i];
     const std::string name = "segment " + std::to_string(i) + (s.laser_on ? " (laser on)" : " (travel)");
-    if (auto r = checkSpeed(s.speed, s.laser_on ? l.max_deposition_speed : l.max_travel_speed, name, l); !r)
-      return r;
+    if (auto r = checkSpeed(s.speed, s.laser_on ? l.max_deposition_speed : l.max_travel_speed, name, l); !r) return r;
     if (s.layer < 0) return reject(name + " has a negative layer index " + std::to_string(s.layer));
     any_on = any_on || (s.laser_on && (s.end - s.start).norm() >= kMinMoveLength);
   }
@@ -103,8 +96,7 @@ ValidationResult validateScanPath(const ToolPath& path, double scan_speed, const
   for (std::size_t i = 0; i < path.segments.size(); ++i) {
     const ToolSegment& s = path.segments[i];
     if (s.laser_on) {
-      return reject("segment " + std::to_string(i) +
-                    " of a scan program has the laser on; a scan never deposits");
+      return reject("segment " + std::to_string(i) + " of a scan program has the laser on; a scan never deposits");
     }
     if ((s.end - s.start).norm() < kMinMoveLength)
       return reject("scan pass " + std::to_string(i) + " is shorter than 1 um");
@@ -112,14 +104,12 @@ ValidationResult validateScanPath(const ToolPath& path, double scan_speed, const
   return {};
 }
 
-ValidationResult validateApproachRetract(const ToolPath& path, double approach_height,
-                                         double retract_height, const ProgramLimits& l) {
+ValidationResult validateApproachRetract(const ToolPath& path, double approach_height, double retract_height,
+                                         const ProgramLimits& l) {
   if (path.segments.empty()) return reject("the program has no segments");
   const Point3 up(0.0, 0.0, 1.0);
-  if (auto r = checkPoint(path.segments.front().start + approach_height * up, "the approach point", l); !r)
-    return r;
-  if (auto r = checkPoint(path.segments.back().end + retract_height * up, "the retract point", l); !r)
-    return r;
+  if (auto r = checkPoint(path.segments.front().start + approach_height * up, "the approach point", l); !r) return r;
+  if (auto r = checkPoint(path.segments.back().end + retract_height * up, "the retract point", l); !r) return r;
   return {};
 }
 
@@ -211,7 +201,8 @@ ValidationResult validateFinePointSwitching(const std::vector<RapidModule>& modu
         if (!may_wait) return reject(where + " waits with " + laser_output + " on in the middle of a track");
         may_wait = false;
       } else if (on && !std::regex_search(text, structure)) {
-        return reject(where + ": after switching " + laser_output + " on, only MoveL instructions may follow until "
+        return reject(where + ": after switching " + laser_output +
+                      " on, only MoveL instructions may follow until "
                       "it is switched off");
       }
     }
@@ -225,10 +216,8 @@ ValidationResult validateFinePointSwitching(const std::vector<RapidModule>& modu
 
 }  // namespace
 
-ValidationResult validateRapidLaserSwitching(const std::vector<RapidModule>& modules,
-                                             const std::string& laser_output,
-                                             std::size_t expected_tracks,
-                                             RapidPrintOptions::LaserSwitching switching) {
+ValidationResult validateRapidLaserSwitching(const std::vector<RapidModule>& modules, const std::string& laser_output,
+                                             std::size_t expected_tracks, RapidPrintOptions::LaserSwitching switching) {
   if (!isValidRapidIdentifier(laser_output))
     return reject("laser output '" + laser_output + "' is not a RAPID identifier");
   if (switching == RapidPrintOptions::LaserSwitching::FinePoints)
@@ -240,9 +229,8 @@ ValidationResult validateRapidLaserSwitching(const std::vector<RapidModule>& mod
   const std::regex on("^\\s*TriggL\\b.*\\b" + kOn + "\\b", flags);
   const std::regex off("^\\s*TriggL\\b.*\\b" + kOff + "\\b", flags);
   const std::regex any_setup("^\\s*Trigg(IO|Equip)\\s+" + kOn + "\\b", flags);
-  const std::regex good_setup("^\\s*Trigg(IO|Equip)\\s+" + kOn + "\\b.*\\\\DOp\\s*:=\\s*" +
-                                  laser_output + "\\s*,\\s*1\\s*;",
-                              flags);
+  const std::regex good_setup(
+      "^\\s*Trigg(IO|Equip)\\s+" + kOn + "\\b.*\\\\DOp\\s*:=\\s*" + laser_output + "\\s*,\\s*1\\s*;", flags);
   std::size_t n_on = 0, n_off = 0;
   for (const RapidModule& m : modules) {
     for (const auto& [number, line] : statements(m)) {
@@ -256,9 +244,9 @@ ValidationResult validateRapidLaserSwitching(const std::vector<RapidModule>& mod
     }
   }
   if (n_on != expected_tracks || n_off != expected_tracks) {
-    return reject("the RAPID program switches the laser on " + std::to_string(n_on) +
-                  " and off " + std::to_string(n_off) + " times, but the path has " +
-                  std::to_string(expected_tracks) + " deposition tracks");
+    return reject("the RAPID program switches the laser on " + std::to_string(n_on) + " and off " +
+                  std::to_string(n_off) + " times, but the path has " + std::to_string(expected_tracks) +
+                  " deposition tracks");
   }
   return {};
 }

@@ -59,16 +59,20 @@ class Checker {
       for (const auto& d : modules_[k].data)
         if (!d.local && lower(d.name) == n) return Symbol{d.type, d.storage == DataDecl::Storage::Const, nullptr};
     }
-    if (auto it = predefined().find(n); it != predefined().end()) return Symbol{it->second.first, true, &it->second.second};
+    if (auto it = predefined().find(n); it != predefined().end())
+      return Symbol{it->second.first, true, &it->second.second};
     if (signals_.count(n)) return Symbol{"signaldo", true, nullptr};
     return std::nullopt;
   }
 
   bool routineExists(const std::string& name) const {
     const std::string n = lower(name);
-    for (const auto& r : modules_[index_].routines) if (lower(r.name) == n) return true;
+    for (const auto& r : modules_[index_].routines)
+      if (lower(r.name) == n) return true;
     for (std::size_t k = 0; k < modules_.size(); ++k)
-      if (k != index_) for (const auto& r : modules_[k].routines) if (!r.local && lower(r.name) == n) return true;
+      if (k != index_)
+        for (const auto& r : modules_[k].routines)
+          if (!r.local && lower(r.name) == n) return true;
     return false;
   }
 
@@ -100,7 +104,8 @@ class Checker {
         for (const auto& i : e.items) t.push_back(typeOf(*i, locals));
         if (f == "offs") {
           if (!compatible(t[0], "robtarget")) fail(e.line, "Offs needs a robtarget");
-          for (int k = 1; k < 4; ++k) if (!compatible(t[k], "num")) fail(e.line, "Offs offsets must be num");
+          for (int k = 1; k < 4; ++k)
+            if (!compatible(t[k], "num")) fail(e.line, "Offs offsets must be num");
           return "robtarget";
         }
         if (!compatible(t[0], "num")) fail(e.line, e.name + " needs a num");
@@ -108,7 +113,10 @@ class Checker {
       }
       case Expr::Kind::Unary: {
         const std::string t = typeOf(*e.items[0], locals);
-        if (e.name == "NOT") { if (!compatible(t, "bool")) fail(e.line, "NOT needs a bool"); return "bool"; }
+        if (e.name == "NOT") {
+          if (!compatible(t, "bool")) fail(e.line, "NOT needs a bool");
+          return "bool";
+        }
         if (!compatible(t, "num")) fail(e.line, "unary " + e.name + " needs a num");
         return "num";
       }
@@ -134,7 +142,9 @@ class Checker {
 
   bool constantValue(const Expr& e, Value* out) const {
     switch (e.kind) {
-      case Expr::Kind::Literal: *out = e.literal; return true;
+      case Expr::Kind::Literal:
+        *out = e.literal;
+        return true;
       case Expr::Kind::Aggregate: {
         out->kind = Value::Kind::Aggregate;
         out->items.clear();
@@ -152,7 +162,8 @@ class Checker {
         *out = Value::ofNum(e.name == "-" ? -v.num : v.num);
         return true;
       }
-      default: return false;
+      default:
+        return false;
     }
   }
 
@@ -167,20 +178,29 @@ class Checker {
       unitQuat(v.items[1].items[1]);
       if (v.items[2].items[0].num <= 0.0) fail(line, "tool '" + name + "' has no load: mass must be > 0 kg");
     }
-    if (type == "wobjdata") { unitQuat(v.items[3].items[1]); unitQuat(v.items[4].items[1]); }
+    if (type == "wobjdata") {
+      unitQuat(v.items[3].items[1]);
+      unitQuat(v.items[4].items[1]);
+    }
     if (type == "speeddata")
-      for (const auto& c : v.items) if (c.num <= 0.0) fail(line, "speeddata '" + name + "' must have positive speeds");
+      for (const auto& c : v.items)
+        if (c.num <= 0.0) fail(line, "speeddata '" + name + "' must have positive speeds");
   }
 
   void block(const std::vector<Statement>& body, std::map<std::string, std::string> locals) {
     for (const auto& s : body) {
       switch (s.kind) {
-        case Statement::Kind::Return: break;
+        case Statement::Kind::Return:
+          break;
         case Statement::Kind::Assign: {
           const auto sym = resolve(s.name, locals);
           const std::string t = typeOf(*s.condition, locals);
-          if (!sym) { if (strict_) fail(s.line, "assignment to unknown data '" + s.name + "'"); break; }
-          if (sym->constant || locals.count(lower(s.name))) fail(s.line, "'" + s.name + "' is not assignable (CONST, loop variable or predefined)");
+          if (!sym) {
+            if (strict_) fail(s.line, "assignment to unknown data '" + s.name + "'");
+            break;
+          }
+          if (sym->constant || locals.count(lower(s.name)))
+            fail(s.line, "'" + s.name + "' is not assignable (CONST, loop variable or predefined)");
           if (!compatible(t, sym->type)) fail(s.line, "cannot assign " + t + " to " + sym->type + " '" + s.name + "'");
           break;
         }
@@ -206,7 +226,9 @@ class Checker {
           block(s.body, inner);
           break;
         }
-        case Statement::Kind::Call: call(s, locals); break;
+        case Statement::Kind::Call:
+          call(s, locals);
+          break;
       }
     }
   }
@@ -224,9 +246,12 @@ class Checker {
     std::size_t k = 0;
     for (const auto& a : s.args) {
       std::string wanted;
-      if (a.name.empty()) wanted = sig.positional[k++];
-      else if (a.value) wanted = sig.optional.at(lower(a.name)).type;
-      else continue;
+      if (a.name.empty())
+        wanted = sig.positional[k++];
+      else if (a.value)
+        wanted = sig.optional.at(lower(a.name)).type;
+      else
+        continue;
       const std::string t = typeOf(*a.value, locals);
       if (wanted == "signaldo") {
         if (a.value->kind != Expr::Kind::Name) fail(a.line, s.name + ": expected a digital output signal");
@@ -255,8 +280,8 @@ class Checker {
 }  // namespace
 
 namespace detail {
-void checkModule(const std::vector<Module>& modules, std::size_t index,
-                 const std::vector<std::string>& signals, bool strict) {
+void checkModule(const std::vector<Module>& modules, std::size_t index, const std::vector<std::string>& signals,
+                 bool strict) {
   Checker(modules, index, signals, strict).run();
 }
 }  // namespace detail
@@ -269,10 +294,12 @@ RapidProgram::RapidProgram(std::vector<std::string> signals) : signals_(std::mov
 std::string RapidProgram::loadModule(const std::string& text, const std::string& file_name, bool replace) {
   Module m = parseModule(text, file_name);
   std::vector<Module> next = modules_;
-  const auto same = std::find_if(next.begin(), next.end(), [&](const Module& x) { return lower(x.name) == lower(m.name); });
+  const auto same =
+      std::find_if(next.begin(), next.end(), [&](const Module& x) { return lower(x.name) == lower(m.name); });
   std::size_t index = static_cast<std::size_t>(same - next.begin());
   if (same != next.end()) {
-    if (!replace) throw RapidError(m.name, 0, "module " + m.name + " is already loaded (load with replace to overwrite)");
+    if (!replace)
+      throw RapidError(m.name, 0, "module " + m.name + " is already loaded (load with replace to overwrite)");
     next[index] = m;
   } else {
     index = next.size();
@@ -282,14 +309,17 @@ std::string RapidProgram::loadModule(const std::string& text, const std::string&
   for (std::size_t k = 0; k < next.size(); ++k) {
     if (k == index) continue;
     std::set<std::string> globals;
-    for (const auto& d : next[k].data) if (!d.local) globals.insert(lower(d.name));
-    for (const auto& r : next[k].routines) if (!r.local) globals.insert(lower(r.name));
+    for (const auto& d : next[k].data)
+      if (!d.local) globals.insert(lower(d.name));
+    for (const auto& r : next[k].routines)
+      if (!r.local) globals.insert(lower(r.name));
     for (const auto& d : m.data)
       if (!d.local && globals.count(lower(d.name)))
         throw RapidError(m.name, d.line, "global name '" + d.name + "' is already declared in module " + next[k].name);
     for (const auto& r : m.routines)
       if (!r.local && globals.count(lower(r.name)))
-        throw RapidError(m.name, r.line, "global routine '" + r.name + "' is already declared in module " + next[k].name);
+        throw RapidError(m.name, r.line,
+                         "global routine '" + r.name + "' is already declared in module " + next[k].name);
   }
   checkModule(next, index, signals_, false);
   modules_ = std::move(next);
@@ -297,7 +327,8 @@ std::string RapidProgram::loadModule(const std::string& text, const std::string&
 }
 
 void RapidProgram::unloadModule(const std::string& name) {
-  auto it = std::find_if(modules_.begin(), modules_.end(), [&](const Module& x) { return lower(x.name) == lower(name); });
+  auto it =
+      std::find_if(modules_.begin(), modules_.end(), [&](const Module& x) { return lower(x.name) == lower(name); });
   if (it == modules_.end()) throw RapidError(name, 0, "module " + name + " is not loaded");
   modules_.erase(it);
 }

@@ -15,9 +15,24 @@ RapidError::RapidError(std::string module, int line, const std::string& reason)
       line_(line),
       reason_(reason) {}
 
-Value Value::ofNum(double v) { Value x; x.kind = Kind::Num; x.num = v; return x; }
-Value Value::ofBool(bool v) { Value x; x.kind = Kind::Bool; x.boolean = v; return x; }
-Value Value::ofString(std::string s) { Value x; x.kind = Kind::String; x.str = std::move(s); return x; }
+Value Value::ofNum(double v) {
+  Value x;
+  x.kind = Kind::Num;
+  x.num = v;
+  return x;
+}
+Value Value::ofBool(bool v) {
+  Value x;
+  x.kind = Kind::Bool;
+  x.boolean = v;
+  return x;
+}
+Value Value::ofString(std::string s) {
+  Value x;
+  x.kind = Kind::String;
+  x.str = std::move(s);
+  return x;
+}
 
 namespace detail {
 
@@ -28,11 +43,31 @@ std::vector<Token> lex(const std::string& src, const std::string& module_label) 
   auto err = [&](const std::string& why) { throw RapidError(module_label, line, why); };
   while (i < src.size()) {
     const unsigned char c = static_cast<unsigned char>(src[i]);
-    if (c >= 128) err("non-ASCII character (byte 0x" + [&] { std::ostringstream s; s << std::hex << int(c); return s.str(); }() + ")");
-    if (c == '\n') { ++line; ++i; continue; }
-    if (c == ' ' || c == '\t' || c == '\r') { ++i; continue; }
+    if (c >= 128)
+      err("non-ASCII character (byte 0x" +
+          [&] {
+            std::ostringstream s;
+            s << std::hex << int(c);
+            return s.str();
+          }() +
+          ")");
+    if (c == '\n') {
+      ++line;
+      ++i;
+      continue;
+    }
+    if (c == ' ' || c == '\t' || c == '\r') {
+      ++i;
+      continue;
+    }
     if (c < 32) err("control character in program text");
-    if (c == '!') { while (i < src.size() && src[i] != '\n') { if (static_cast<unsigned char>(src[i]) >= 128) err("non-ASCII character in comment"); ++i; } continue; }
+    if (c == '!') {
+      while (i < src.size() && src[i] != '\n') {
+        if (static_cast<unsigned char>(src[i]) >= 128) err("non-ASCII character in comment");
+        ++i;
+      }
+      continue;
+    }
     Token tok;
     tok.line = line;
     if (std::isalpha(c)) {
@@ -41,10 +76,14 @@ std::vector<Token> lex(const std::string& src, const std::string& module_label) 
       tok.t = Token::T::Ident;
       tok.text = src.substr(i, j - i);
       i = j;
-    } else if (std::isdigit(c) || (c == '.' && i + 1 < src.size() && std::isdigit(static_cast<unsigned char>(src[i + 1])))) {
+    } else if (std::isdigit(c) ||
+               (c == '.' && i + 1 < src.size() && std::isdigit(static_cast<unsigned char>(src[i + 1])))) {
       std::size_t j = i;
       while (j < src.size() && std::isdigit(static_cast<unsigned char>(src[j]))) ++j;
-      if (j < src.size() && src[j] == '.') { ++j; while (j < src.size() && std::isdigit(static_cast<unsigned char>(src[j]))) ++j; }
+      if (j < src.size() && src[j] == '.') {
+        ++j;
+        while (j < src.size() && std::isdigit(static_cast<unsigned char>(src[j]))) ++j;
+      }
       if (j < src.size() && (src[j] == 'E' || src[j] == 'e')) {
         std::size_t k = j + 1;
         if (k < src.size() && (src[k] == '+' || src[k] == '-')) ++k;
@@ -52,7 +91,8 @@ std::vector<Token> lex(const std::string& src, const std::string& module_label) 
         while (k < src.size() && std::isdigit(static_cast<unsigned char>(src[k]))) ++k;
         j = k;
       }
-      if (j < src.size() && (std::isalpha(static_cast<unsigned char>(src[j])) || src[j] == '_')) err("malformed number '" + src.substr(i, j - i + 1) + "'");
+      if (j < src.size() && (std::isalpha(static_cast<unsigned char>(src[j])) || src[j] == '_'))
+        err("malformed number '" + src.substr(i, j - i + 1) + "'");
       tok.t = Token::T::Num;
       tok.text = src.substr(i, j - i);
       std::istringstream in(tok.text);
@@ -65,7 +105,11 @@ std::vector<Token> lex(const std::string& src, const std::string& module_label) 
       for (;;) {
         if (j >= src.size() || src[j] == '\n') err("string not terminated on its line");
         if (src[j] == '"') {
-          if (j + 1 < src.size() && src[j + 1] == '"') { s += '"'; j += 2; continue; }
+          if (j + 1 < src.size() && src[j + 1] == '"') {
+            s += '"';
+            j += 2;
+            continue;
+          }
           break;
         }
         s += src[j++];
@@ -79,7 +123,12 @@ std::vector<Token> lex(const std::string& src, const std::string& module_label) 
       tok.t = Token::T::Punct;
       bool done = false;
       for (const char* t : two) {
-        if (src.compare(i, 2, t) == 0) { tok.text = t; i += 2; done = true; break; }
+        if (src.compare(i, 2, t) == 0) {
+          tok.text = t;
+          i += 2;
+          done = true;
+          break;
+        }
       }
       if (!done) {
         if (std::string(",;[]()\\+-*/<>=:{}").find(static_cast<char>(c)) == std::string::npos)

@@ -24,15 +24,13 @@ std::string lower(std::string s) {
 
 bool isReservedWord(const std::string& word) {
   static const std::set<std::string> kReserved = {
-      "ALIAS",   "AND",      "BACKWARD", "CASE",     "CONNECT",   "CONST",   "DEFAULT",
-      "DIV",     "DO",       "ELSE",     "ELSEIF",   "ENDFOR",    "ENDFUNC", "ENDIF",
-      "ENDMODULE", "ENDPROC", "ENDRECORD", "ENDTEST", "ENDTRAP",  "ENDWHILE", "ERROR",
-      "EXIT",    "FALSE",    "FOR",      "FROM",     "FUNC",      "GOTO",    "IF",
-      "INOUT",   "LOCAL",    "MOD",      "MODULE",   "NOSTEPIN",  "NOT",     "NOVIEW",
-      "OR",      "PERS",     "PROC",     "RAISE",    "READONLY",  "RECORD",  "RETRY",
-      "RETURN",  "STEP",     "SYSMODULE", "TEST",    "THEN",      "TO",      "TRAP",
-      "TRUE",    "TRYNEXT",  "UNDO",     "VAR",      "VIEWONLY",  "WHILE",   "WITH",
-      "XOR"};
+      "ALIAS",   "AND",      "BACKWARD", "CASE",     "CONNECT", "CONST",     "DEFAULT", "DIV",       "DO",
+      "ELSE",    "ELSEIF",   "ENDFOR",   "ENDFUNC",  "ENDIF",   "ENDMODULE", "ENDPROC", "ENDRECORD", "ENDTEST",
+      "ENDTRAP", "ENDWHILE", "ERROR",    "EXIT",     "FALSE",   "FOR",       "FROM",    "FUNC",      "GOTO",
+      "IF",      "INOUT",    "LOCAL",    "MOD",      "MODULE",  "NOSTEPIN",  "NOT",     "NOVIEW",    "OR",
+      "PERS",    "PROC",     "RAISE",    "READONLY", "RECORD",  "RETRY",     "RETURN",  "STEP",      "SYSMODULE",
+      "TEST",    "THEN",     "TO",       "TRAP",     "TRUE",    "TRYNEXT",   "UNDO",    "VAR",       "VIEWONLY",
+      "WHILE",   "WITH",     "XOR"};
   return kReserved.count(upper(word)) > 0;
 }
 
@@ -42,15 +40,12 @@ namespace {
 
 // The writer's message prefix: formatting errors surface through the writer's API and its
 // callers match "RAPID writer: ".
-[[noreturn]] void fail(const std::string& message) {
-  throw std::invalid_argument("RAPID writer: " + message);
-}
+[[noreturn]] void fail(const std::string& message) { throw std::invalid_argument("RAPID writer: " + message); }
 
 // n / 10^decimals as text, without going through floating point again.
 std::string formatScaledInteger(long long n, int decimals) {
   const bool negative = n < 0;
-  unsigned long long a = negative ? 0ULL - static_cast<unsigned long long>(n)
-                                  : static_cast<unsigned long long>(n);
+  unsigned long long a = negative ? 0ULL - static_cast<unsigned long long>(n) : static_cast<unsigned long long>(n);
   std::string digits;
   do {
     digits.insert(digits.begin(), static_cast<char>('0' + a % 10));

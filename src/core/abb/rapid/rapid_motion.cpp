@@ -15,7 +15,8 @@ Eigen::Isometry3d RapidTask::tcpInWorld() const {
 }
 
 Eigen::Isometry3d RapidTask::tcpInWobj() const {
-  const Eigen::Isometry3d wobj = active_wobj_value_ ? wobjFrame(*active_wobj_value_, positioner_) : Eigen::Isometry3d::Identity();
+  const Eigen::Isometry3d wobj =
+      active_wobj_value_ ? wobjFrame(*active_wobj_value_, positioner_) : Eigen::Isometry3d::Identity();
   return wobj.inverse() * tcpInWorld();
 }
 
@@ -35,9 +36,11 @@ Eigen::Isometry3d RapidTask::wobjFrame(const Value& wobj, const std::array<doubl
 void RapidTask::queueMove(const Statement& s) {
   const std::string n = lower(s.name);
   std::vector<const Argument*> pos;
-  for (const auto& a : s.args) if (a.name.empty()) pos.push_back(&a);
+  for (const auto& a : s.args)
+    if (a.name.empty()) pos.push_back(&a);
   auto optional = [&](const std::string& name) -> const Argument* {
-    for (const auto& a : s.args) if (lower(a.name) == name) return &a;
+    for (const auto& a : s.args)
+      if (lower(a.name) == name) return &a;
     return nullptr;
   };
   const bool trigg = n == "triggl" || n == "triggj";
@@ -51,8 +54,10 @@ void RapidTask::queueMove(const Statement& s) {
   auto m = std::make_shared<Motion>();
   m->line = s.line;
   m->module = modules_[frames_.back().module].name;
-  if (!tool.items.at(0).boolean) throw RapidError("", s.line, "stationary tools (robhold FALSE) are not supported by the emulator");
-  if (wobj.items.at(0).boolean) throw RapidError("", s.line, "work objects held by the robot are not supported by the emulator");
+  if (!tool.items.at(0).boolean)
+    throw RapidError("", s.line, "stationary tools (robhold FALSE) are not supported by the emulator");
+  if (wobj.items.at(0).boolean)
+    throw RapidError("", s.line, "work objects held by the robot are not supported by the emulator");
   if (!wobj.items.at(1).boolean && upper(wobj.items.at(2).str) != "STN1")
     throw RapidError("", s.line, "work object coordinated with unknown mechanical unit '" + wobj.items.at(2).str + "'");
   if (tool.items.at(2).items.at(0).num <= 0) throw RapidError("", s.line, "tool load mass must be > 0 kg");
@@ -63,7 +68,11 @@ void RapidTask::queueMove(const Statement& s) {
   Irb4400Joints q0 = joints_;
   std::array<double, 2> p0 = positioner_;
   for (auto it = queue_.rbegin(); it != queue_.rend(); ++it) {
-    if ((*it)->type == Motion::Type::Linear || (*it)->type == Motion::Type::Joint) { q0 = (*it)->q_end; p0 = (*it)->pos_end; break; }
+    if ((*it)->type == Motion::Type::Linear || (*it)->type == Motion::Type::Joint) {
+      q0 = (*it)->q_end;
+      p0 = (*it)->pos_end;
+      break;
+    }
   }
   m->q_start = q0;
   m->pos_start = p0;
@@ -94,7 +103,8 @@ void RapidTask::queueMove(const Statement& s) {
     const Value& rj = target.items.at(0);
     for (int k = 0; k < 6; ++k) m->q_end[k] = num(rj, k) * kDeg;
     std::string why;
-    if (!irb4400WithinLimits(m->q_end, &why)) throw RapidError("", s.line, "joint target outside the working range: " + why);
+    if (!irb4400WithinLimits(m->q_end, &why))
+      throw RapidError("", s.line, "joint target outside the working range: " + why);
     m->end_obj = wobj_end.inverse() * (irb4400Forward(m->q_end) * rapid0 * m->tool);
   } else {
     m->end_obj = poseFromValue(Value{Value::Kind::Aggregate, 0, false, "", {target.items.at(0), target.items.at(1)}});
@@ -107,13 +117,15 @@ void RapidTask::queueMove(const Statement& s) {
 
   const Eigen::Vector3d d = m->end_obj.translation() - m->start_obj.translation();
   const double chord = d.norm();
-  const double angle = Eigen::Quaterniond(m->start_obj.linear()).angularDistance(Eigen::Quaterniond(m->end_obj.linear()));
+  const double angle =
+      Eigen::Quaterniond(m->start_obj.linear()).angularDistance(Eigen::Quaterniond(m->end_obj.linear()));
   const bool joint_move = n == "movej" || n == "moveabsj" || n == "triggj";
   if (joint_move) {
     m->type = Motion::Type::Joint;
     double tmin = chord / v_tcp;
     for (int k = 0; k < 6; ++k) tmin = std::max(tmin, std::abs(m->q_end[k] - q0[k]) / config_.joint_speed_limits[k]);
-    for (int k = 0; k < 2; ++k) tmin = std::max(tmin, std::abs(m->pos_end[k] - p0[k]) / std::min(v_reax, config_.positioner_speed_limits[k]));
+    for (int k = 0; k < 2; ++k)
+      tmin = std::max(tmin, std::abs(m->pos_end[k] - p0[k]) / std::min(v_reax, config_.positioner_speed_limits[k]));
     if (t_forced > 0) tmin = std::max(tmin, t_forced);
     m->length = tmin;
     m->v_max = 1.0;
@@ -140,9 +152,11 @@ void RapidTask::queueMove(const Statement& s) {
     std::vector<Value> tds = {eval(*pos[2]->value)};
     for (int k = 2; k <= 8; ++k)
       if (const Argument* t = optional("t" + std::to_string(k))) tds.push_back(eval(*t->value));
-    const double scale = (m->type == Motion::Type::Linear && chord > 1e-6) ? 1.0 : (chord > 1e-9 ? m->length / chord : 0.0);
+    const double scale =
+        (m->type == Motion::Type::Linear && chord > 1e-6) ? 1.0 : (chord > 1e-9 ? m->length / chord : 0.0);
     for (const Value& td : tds) {
-      if (!td.items.at(5).boolean) throw RapidError("", s.line, "triggdata used before TriggIO / TriggEquip defined it");
+      if (!td.items.at(5).boolean)
+        throw RapidError("", s.line, "triggdata used before TriggIO / TriggEquip defined it");
       Trigger tr;
       const double dist = td.items[0].num * 1e-3 * scale;
       tr.s_fire = td.items[1].boolean ? std::min(dist, m->length) : std::max(0.0, m->length - dist);
@@ -172,7 +186,11 @@ void RapidTask::advanceMotion(double dt) {
         stop_requested_ = false;
         return;
       }
-      if (stop_requested_) { state_ = State::Stopped; stop_requested_ = false; return; }
+      if (stop_requested_) {
+        state_ = State::Stopped;
+        stop_requested_ = false;
+        return;
+      }
       const double h = std::min(left, m.duration);
       m.duration -= h;
       left -= h;
@@ -244,14 +262,19 @@ void RapidTask::advanceMotion(double dt) {
     if (m.type == Motion::Type::Joint) {
       q = m.jointsAt(u);
     } else {
-      const Eigen::Isometry3d flange = wobjFrame(m.wobj, p) * m.objectPoseAt(u) * m.tool.inverse() * rapidTool0InUrdfTool0().inverse();
+      const Eigen::Isometry3d flange =
+          wobjFrame(m.wobj, p) * m.objectPoseAt(u) * m.tool.inverse() * rapidTool0InUrdfTool0().inverse();
       const Irb4400IkResult ik = irb4400Inverse(flange, joints_);
-      if (!ik.ok) { fail(m.line, "50050 Position outside reach on the path: " + ik.reason); return; }
+      if (!ik.ok) {
+        fail(m.line, "50050 Position outside reach on the path: " + ik.reason);
+        return;
+      }
       q = ik.joints;
       if (used > 1e-6) {
         for (int k = 0; k < 6; ++k) {
           if (std::abs(q[k] - joints_[k]) / used > 1.5 * config_.joint_speed_limits[k]) {
-            fail(m.line, "50065 Kinematics limitation: axis " + std::to_string(k + 1) + " would exceed its speed limit (singularity on the path)");
+            fail(m.line, "50065 Kinematics limitation: axis " + std::to_string(k + 1) +
+                             " would exceed its speed limit (singularity on the path)");
             return;
           }
         }
@@ -270,7 +293,9 @@ void RapidTask::advanceMotion(double dt) {
         if (m.type == Motion::Type::Joint) {
           joints_ = m.jointsAt(uf);
         } else {
-          const Irb4400IkResult ik = irb4400Inverse(wobjFrame(m.wobj, pe) * m.objectPoseAt(uf) * m.tool.inverse() * rapidTool0InUrdfTool0().inverse(), joints_);
+          const Irb4400IkResult ik = irb4400Inverse(
+              wobjFrame(m.wobj, pe) * m.objectPoseAt(uf) * m.tool.inverse() * rapidTool0InUrdfTool0().inverse(),
+              joints_);
           if (ik.ok) joints_ = ik.joints;
         }
         positioner_ = pe;

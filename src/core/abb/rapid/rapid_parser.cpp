@@ -24,7 +24,8 @@ class Parser {
       static const std::set<std::string> attrs = {"SYSMODULE", "NOVIEW", "NOSTEPIN", "VIEWONLY", "READONLY"};
       do {
         const Token t = next();
-        if (t.t != Token::T::Ident || !attrs.count(upper(t.text))) fail(t.line, "unknown module attribute '" + t.text + "'");
+        if (t.t != Token::T::Ident || !attrs.count(upper(t.text)))
+          fail(t.line, "unknown module attribute '" + t.text + "'");
         m.attributes.push_back(upper(t.text));
       } while (acceptPunct(","));
       expectPunct(")");
@@ -37,10 +38,16 @@ class Parser {
     for (;;) {
       const Token& t = peek();
       if (t.t == Token::T::End) fail(t.line, "missing ENDMODULE");
-      if (isKeyword(t, "ENDMODULE")) { next(); break; }
+      if (isKeyword(t, "ENDMODULE")) {
+        next();
+        break;
+      }
       bool local = false;
       std::size_t save = pos_;
-      if (isKeyword(t, "LOCAL") || isKeyword(t, "TASK")) { local = isKeyword(t, "LOCAL"); next(); }
+      if (isKeyword(t, "LOCAL") || isKeyword(t, "TASK")) {
+        local = isKeyword(t, "LOCAL");
+        next();
+      }
       const Token& k = peek();
       if (isKeyword(k, "PROC")) {
         Routine r = routine(local);
@@ -66,11 +73,27 @@ class Parser {
  private:
   [[noreturn]] void fail(int line, const std::string& why) { throw RapidError(label_, line, why); }
   const Token& peek(std::size_t k = 0) const { return toks_[std::min(pos_ + k, toks_.size() - 1)]; }
-  Token next() { Token t = peek(); if (pos_ < toks_.size() - 1) ++pos_; return t; }
+  Token next() {
+    Token t = peek();
+    if (pos_ < toks_.size() - 1) ++pos_;
+    return t;
+  }
   static bool isKeyword(const Token& t, const char* kw) { return t.t == Token::T::Ident && upper(t.text) == kw; }
   static bool isPunct(const Token& t, const char* p) { return t.t == Token::T::Punct && t.text == p; }
-  bool acceptPunct(const char* p) { if (isPunct(peek(), p)) { next(); return true; } return false; }
-  bool acceptKeyword(const char* kw) { if (isKeyword(peek(), kw)) { next(); return true; } return false; }
+  bool acceptPunct(const char* p) {
+    if (isPunct(peek(), p)) {
+      next();
+      return true;
+    }
+    return false;
+  }
+  bool acceptKeyword(const char* kw) {
+    if (isKeyword(peek(), kw)) {
+      next();
+      return true;
+    }
+    return false;
+  }
   void expectPunct(const char* p) {
     if (!acceptPunct(p)) fail(peek().line, std::string("expected '") + p + "', found '" + describe(peek()) + "'");
   }
@@ -89,12 +112,15 @@ class Parser {
 
   DataDecl declaration() {
     DataDecl d;
-    if (acceptKeyword("LOCAL")) d.local = true;
-    else acceptKeyword("TASK");
+    if (acceptKeyword("LOCAL"))
+      d.local = true;
+    else
+      acceptKeyword("TASK");
     d.line = peek().line;
     const Token s = next();
-    d.storage = isKeyword(s, "CONST") ? DataDecl::Storage::Const
-                : isKeyword(s, "PERS") ? DataDecl::Storage::Pers : DataDecl::Storage::Var;
+    d.storage = isKeyword(s, "CONST")  ? DataDecl::Storage::Const
+                : isKeyword(s, "PERS") ? DataDecl::Storage::Pers
+                                       : DataDecl::Storage::Var;
     const Token type = next();
     if (type.t != Token::T::Ident) fail(type.line, "expected a data type");
     d.type = lower(type.text);
@@ -107,7 +133,8 @@ class Parser {
       if (d.storage != DataDecl::Storage::Var) fail(d.line, "triggdata '" + d.name + "' must be declared VAR");
       if (d.init) fail(d.line, "triggdata '" + d.name + "' cannot have an initial value");
     } else if (!d.init && d.storage != DataDecl::Storage::Var) {
-      fail(d.line, std::string(d.storage == DataDecl::Storage::Const ? "CONST" : "PERS") + " '" + d.name + "' needs an initial value");
+      fail(d.line, std::string(d.storage == DataDecl::Storage::Const ? "CONST" : "PERS") + " '" + d.name +
+                       "' needs an initial value");
     }
     return d;
   }
@@ -135,7 +162,9 @@ class Parser {
       const Token& t = peek();
       if (t.t == Token::T::End) fail(t.line, "unexpected end of file inside a routine");
       if (t.t == Token::T::Ident && terminators.count(upper(t.text))) return out;
-      if (t.t == Token::T::Ident && (upper(t.text) == "ERROR" || upper(t.text) == "UNDO" || upper(t.text) == "BACKWARD")) return out;
+      if (t.t == Token::T::Ident &&
+          (upper(t.text) == "ERROR" || upper(t.text) == "UNDO" || upper(t.text) == "BACKWARD"))
+        return out;
       out.push_back(statement());
     }
   }
@@ -234,14 +263,18 @@ class Parser {
   void checkSignature(const Statement& s) {
     const auto it = instructions().find(lower(s.name));
     if (it == instructions().end()) {
-      if (!s.args.empty()) fail(s.line, "'" + s.name + "' is not a known instruction (procedure calls with arguments are not supported)");
+      if (!s.args.empty())
+        fail(s.line, "'" + s.name + "' is not a known instruction (procedure calls with arguments are not supported)");
       return;  // a procedure call, resolved when linking
     }
     const Signature& sig = it->second;
     std::size_t npos = 0;
     std::set<std::string> seen;
     for (const auto& a : s.args) {
-      if (a.name.empty()) { ++npos; continue; }
+      if (a.name.empty()) {
+        ++npos;
+        continue;
+      }
       const std::string n = lower(a.name);
       const auto o = sig.optional.find(n);
       if (o == sig.optional.end()) fail(a.line, s.name + " has no optional argument \\" + a.name);
@@ -250,9 +283,11 @@ class Parser {
       if (!o->second.type.empty() && !a.value) fail(a.line, "\\" + a.name + " needs a value (\\" + a.name + ":=...)");
     }
     if (npos != sig.positional.size())
-      fail(s.line, s.name + " takes " + std::to_string(sig.positional.size()) + " required arguments, got " + std::to_string(npos));
+      fail(s.line, s.name + " takes " + std::to_string(sig.positional.size()) + " required arguments, got " +
+                       std::to_string(npos));
     const std::string n = lower(s.name);
-    if ((n == "confj" || n == "confl") && seen.size() != 1) fail(s.line, s.name + " needs exactly one of \\On or \\Off");
+    if ((n == "confj" || n == "confl") && seen.size() != 1)
+      fail(s.line, s.name + " needs exactly one of \\On or \\Off");
     if ((n == "triggio" || n == "triggequip") && !seen.count("dop"))
       fail(s.line, s.name + " without \\DOp (only digital-output events are supported by the emulator)");
   }
@@ -269,12 +304,18 @@ class Parser {
   }
   ExprPtr orExpr() {
     ExprPtr a = andExpr();
-    while (isKeyword(peek(), "OR") || isKeyword(peek(), "XOR")) { const Token t = next(); a = binary(upper(t.text), a, andExpr(), t.line); }
+    while (isKeyword(peek(), "OR") || isKeyword(peek(), "XOR")) {
+      const Token t = next();
+      a = binary(upper(t.text), a, andExpr(), t.line);
+    }
     return a;
   }
   ExprPtr andExpr() {
     ExprPtr a = notExpr();
-    while (isKeyword(peek(), "AND")) { const Token t = next(); a = binary("AND", a, notExpr(), t.line); }
+    while (isKeyword(peek(), "AND")) {
+      const Token t = next();
+      a = binary("AND", a, notExpr(), t.line);
+    }
     return a;
   }
   ExprPtr notExpr() {
@@ -292,13 +333,19 @@ class Parser {
   ExprPtr comparison() {
     ExprPtr a = additive();
     for (const char* op : {"=", "<>", "<", ">", "<=", ">="}) {
-      if (isPunct(peek(), op)) { const Token t = next(); return binary(op, a, additive(), t.line); }
+      if (isPunct(peek(), op)) {
+        const Token t = next();
+        return binary(op, a, additive(), t.line);
+      }
     }
     return a;
   }
   ExprPtr additive() {
     ExprPtr a = term();
-    while (isPunct(peek(), "+") || isPunct(peek(), "-")) { const Token t = next(); a = binary(t.text, a, term(), t.line); }
+    while (isPunct(peek(), "+") || isPunct(peek(), "-")) {
+      const Token t = next();
+      a = binary(t.text, a, term(), t.line);
+    }
     return a;
   }
   ExprPtr term() {
@@ -325,27 +372,48 @@ class Parser {
     const Token t = next();
     auto e = std::make_shared<Expr>();
     e->line = t.line;
-    if (t.t == Token::T::Num) { e->literal = Value::ofNum(t.num); return e; }
-    if (t.t == Token::T::Str) { e->literal = Value::ofString(t.text); return e; }
-    if (isPunct(t, "(")) { ExprPtr inner = expression(); expectPunct(")"); return inner; }
+    if (t.t == Token::T::Num) {
+      e->literal = Value::ofNum(t.num);
+      return e;
+    }
+    if (t.t == Token::T::Str) {
+      e->literal = Value::ofString(t.text);
+      return e;
+    }
+    if (isPunct(t, "(")) {
+      ExprPtr inner = expression();
+      expectPunct(")");
+      return inner;
+    }
     if (isPunct(t, "[")) {
       e->kind = Expr::Kind::Aggregate;
       if (!isPunct(peek(), "]")) {
-        do { e->items.push_back(expression()); } while (acceptPunct(","));
+        do {
+          e->items.push_back(expression());
+        } while (acceptPunct(","));
       }
       expectPunct("]");
       return e;
     }
     if (t.t == Token::T::Ident) {
-      if (upper(t.text) == "TRUE" || upper(t.text) == "FALSE") { e->literal = Value::ofBool(upper(t.text) == "TRUE"); return e; }
+      if (upper(t.text) == "TRUE" || upper(t.text) == "FALSE") {
+        e->literal = Value::ofBool(upper(t.text) == "TRUE");
+        return e;
+      }
       if (isReservedWord(t.text)) fail(t.line, "unexpected '" + t.text + "' in an expression");
-      if (t.text.size() > kMaxIdentifierLength) fail(t.line, "identifier '" + t.text + "' is longer than 32 characters");
+      if (t.text.size() > kMaxIdentifierLength)
+        fail(t.line, "identifier '" + t.text + "' is longer than 32 characters");
       e->name = t.text;
       if (acceptPunct("(")) {
         e->kind = Expr::Kind::Call;
         const std::string f = lower(t.text);
-        if (f != "offs" && f != "abs" && f != "sqrt") fail(t.line, "function '" + t.text + "' is not supported by the emulator");
-        if (!isPunct(peek(), ")")) { do { e->items.push_back(expression()); } while (acceptPunct(",")); }
+        if (f != "offs" && f != "abs" && f != "sqrt")
+          fail(t.line, "function '" + t.text + "' is not supported by the emulator");
+        if (!isPunct(peek(), ")")) {
+          do {
+            e->items.push_back(expression());
+          } while (acceptPunct(","));
+        }
         expectPunct(")");
         if ((f == "offs" && e->items.size() != 4) || (f != "offs" && e->items.size() != 1))
           fail(t.line, "wrong number of arguments to " + t.text);
@@ -364,9 +432,7 @@ class Parser {
 
 }  // namespace
 
-Module parseModule(const std::string& text, const std::string& file_name) {
-  return Parser(text, file_name).parse();
-}
+Module parseModule(const std::string& text, const std::string& file_name) { return Parser(text, file_name).parse(); }
 
 }  // namespace rapid
 }  // namespace laam

@@ -38,7 +38,8 @@ void RapidTask::resetProgramPointer(const RapidProgram& program) {
       Value v;
       if (d.type == "triggdata") {
         v.kind = Value::Kind::Aggregate;  // [distance mm, start, lag s, signal, value, defined]
-        v.items = {Value::ofNum(0), Value::ofBool(false), Value::ofNum(0), Value::ofString(""), Value::ofNum(0), Value::ofBool(false)};
+        v.items = {Value::ofNum(0),     Value::ofBool(false), Value::ofNum(0),
+                   Value::ofString(""), Value::ofNum(0),      Value::ofBool(false)};
       } else if (d.init) {
         v = eval(*d.init);
       } else if (d.type == "num") {
@@ -90,7 +91,8 @@ void RapidTask::emergencyStop() {
 }
 
 int RapidTask::output(const std::string& signal) const {
-  for (const auto& [name, value] : outputs_) if (lower(name) == lower(signal)) return value;
+  for (const auto& [name, value] : outputs_)
+    if (lower(name) == lower(signal)) return value;
   return -1;
 }
 
@@ -107,7 +109,10 @@ bool RapidTask::setOutput(const std::string& signal, int value) {
 void RapidTask::setOutputEvent(const std::string& signal, int value) {
   std::string canonical = signal;
   for (auto& [name, v] : outputs_) {
-    if (lower(name) == lower(signal)) { v = value; canonical = name; }
+    if (lower(name) == lower(signal)) {
+      v = value;
+      canonical = name;
+    }
   }
   if (on_io) {
     IoEvent e;
@@ -124,7 +129,8 @@ std::string RapidTask::pointerModule() const {
   return modules_[frames_.back().module].name;
 }
 std::string RapidTask::pointerRoutine() const {
-  for (auto it = frames_.rbegin(); it != frames_.rend(); ++it) if (it->routine_top) return it->routine;
+  for (auto it = frames_.rbegin(); it != frames_.rend(); ++it)
+    if (it->routine_top) return it->routine;
   return "";
 }
 int RapidTask::pointerLine() const {
@@ -143,14 +149,18 @@ void RapidTask::fail(int line, const std::string& reason) {
   stop_requested_ = false;
   frames_ready_ = false;
   frames_.clear();
-  for (auto& [name, v] : outputs_) if (v != 0) setOutputEvent(name, 0);
+  for (auto& [name, v] : outputs_)
+    if (v != 0) setOutputEvent(name, 0);
   if (on_error) on_error(line, module, reason);
 }
 
 Value* RapidTask::lookup(const std::string& name) {
   const std::string n = lower(name);
   for (auto it = frames_.rbegin(); it != frames_.rend(); ++it) {
-    if (!it->loop_var.empty() && lower(it->loop_var) == n) { loop_value_ = Value::ofNum(it->loop_value); return &loop_value_; }
+    if (!it->loop_var.empty() && lower(it->loop_var) == n) {
+      loop_value_ = Value::ofNum(it->loop_value);
+      return &loop_value_;
+    }
     if (it->routine_top) break;
   }
   const std::size_t cur = frames_.empty() ? 0 : frames_.back().module;
@@ -168,7 +178,8 @@ Value* RapidTask::lookup(const std::string& name) {
 
 Value RapidTask::eval(const Expr& e) {
   switch (e.kind) {
-    case Expr::Kind::Literal: return e.literal;
+    case Expr::Kind::Literal:
+      return e.literal;
     case Expr::Kind::Aggregate: {
       Value v;
       v.kind = Value::Kind::Aggregate;
@@ -207,7 +218,9 @@ Value RapidTask::eval(const Expr& e) {
       if (op == "OR") return Value::ofBool(a.boolean || b.boolean);
       if (op == "XOR") return Value::ofBool(a.boolean != b.boolean);
       if (op == "=" || op == "<>") {
-        bool eq = a.kind == b.kind && (a.kind == Value::Kind::Num ? a.num == b.num : a.kind == Value::Kind::Bool ? a.boolean == b.boolean : a.str == b.str);
+        bool eq = a.kind == b.kind && (a.kind == Value::Kind::Num    ? a.num == b.num
+                                       : a.kind == Value::Kind::Bool ? a.boolean == b.boolean
+                                                                     : a.str == b.str);
         return Value::ofBool(op == "=" ? eq : !eq);
       }
       if (op == "+" && a.kind == Value::Kind::String) return Value::ofString(a.str + b.str);
@@ -267,15 +280,25 @@ bool RapidTask::prefetch() {
   };
   int guard = 0;
   while (!program_done_ && state_ == State::Running && pendingMoves() < 2) {
-    if (++guard > 100000) { fail(pointerLine(), "program does not reach a motion instruction (endless loop?)"); return false; }
-    if (frames_.empty()) { program_done_ = true; break; }
+    if (++guard > 100000) {
+      fail(pointerLine(), "program does not reach a motion instruction (endless loop?)");
+      return false;
+    }
+    if (frames_.empty()) {
+      program_done_ = true;
+      break;
+    }
     Frame& f = frames_.back();
     if (f.pc >= f.body->size()) {
       if (f.loop) {
         const Statement& ls = *f.loop;
         if (ls.kind == Statement::Kind::For) {
           f.loop_value += f.loop_step;
-          if ((f.loop_step > 0 && f.loop_value <= f.loop_to + 1e-9) || (f.loop_step < 0 && f.loop_value >= f.loop_to - 1e-9)) { f.pc = 0; continue; }
+          if ((f.loop_step > 0 && f.loop_value <= f.loop_to + 1e-9) ||
+              (f.loop_step < 0 && f.loop_value >= f.loop_to - 1e-9)) {
+            f.pc = 0;
+            continue;
+          }
         } else if (eval(*ls.condition).boolean) {
           f.pc = 0;
           continue;
@@ -305,16 +328,23 @@ bool RapidTask::executeStatement(const Statement& s) {
     }
     case Statement::Kind::If: {
       const std::vector<Statement>* body = nullptr;
-      if (eval(*s.condition).boolean) body = &s.body;
+      if (eval(*s.condition).boolean)
+        body = &s.body;
       else {
-        for (const auto& ei : s.elseifs) if (eval(*ei.first).boolean) { body = &ei.second; break; }
+        for (const auto& ei : s.elseifs)
+          if (eval(*ei.first).boolean) {
+            body = &ei.second;
+            break;
+          }
         if (!body) body = &s.else_body;
       }
       frames_.push_back(Frame{mod, body, 0, nullptr, "", 0, 0, 1, false, ""});
       return true;
     }
     case Statement::Kind::For: {
-      Frame f{mod, &s.body, 0, &s, s.loop_var, eval(*s.condition).num, eval(*s.to).num, s.step ? eval(*s.step).num : 1.0, false, ""};
+      Frame f{
+          mod,   &s.body, 0, &s, s.loop_var, eval(*s.condition).num, eval(*s.to).num, s.step ? eval(*s.step).num : 1.0,
+          false, ""};
       if (f.loop_step == 0) throw RapidError("", s.line, "FOR with STEP 0");
       if ((f.loop_step > 0 && f.loop_value > f.loop_to) || (f.loop_step < 0 && f.loop_value < f.loop_to)) return true;
       frames_.push_back(f);
@@ -323,16 +353,19 @@ bool RapidTask::executeStatement(const Statement& s) {
     case Statement::Kind::While:
       if (eval(*s.condition).boolean) frames_.push_back(Frame{mod, &s.body, 0, &s, "", 0, 0, 1, false, ""});
       return true;
-    case Statement::Kind::Call: break;
+    case Statement::Kind::Call:
+      break;
   }
   const std::string n = lower(s.name);
   auto positional = [&](std::size_t i) -> const Expr& {
     std::size_t k = 0;
-    for (const auto& a : s.args) if (a.name.empty() && k++ == i) return *a.value;
+    for (const auto& a : s.args)
+      if (a.name.empty() && k++ == i) return *a.value;
     throw RapidError("", s.line, "missing argument");
   };
   auto optional = [&](const char* name) -> const Argument* {
-    for (const auto& a : s.args) if (lower(a.name) == name) return &a;
+    for (const auto& a : s.args)
+      if (lower(a.name) == name) return &a;
     return nullptr;
   };
   if (n == "movel" || n == "movej" || n == "moveabsj" || n == "triggl" || n == "triggj") {
@@ -379,22 +412,25 @@ bool RapidTask::executeStatement(const Statement& s) {
     if (distance < 0) throw RapidError("", s.line, "trigger distance must not be negative");
     if (value != 0 && value != 1) throw RapidError("", s.line, "digital output value must be 0 or 1");
     if (optional("time")) throw RapidError("", s.line, "TriggIO \\Time is not supported by the emulator");
-    td->items = {Value::ofNum(distance), Value::ofBool(optional("start") != nullptr), Value::ofNum(lag),
-                 Value::ofString(optional("dop")->value->name), Value::ofNum(value), Value::ofBool(true)};
+    td->items = {Value::ofNum(distance), Value::ofBool(optional("start") != nullptr),
+                 Value::ofNum(lag),      Value::ofString(optional("dop")->value->name),
+                 Value::ofNum(value),    Value::ofBool(true)};
     return true;
   }
   if (n == "confj" || n == "confl" || n == "singarea" || n == "tpwrite" || n == "tperase") return true;
   if (n == "accset") {
     const double acc = eval(positional(0)).num;
     const double ramp = eval(positional(1)).num;
-    if (acc < 20 || acc > 100 || ramp < 10 || ramp > 100) throw RapidError("", s.line, "AccSet needs Acc 20..100 % and Ramp 10..100 %");
+    if (acc < 20 || acc > 100 || ramp < 10 || ramp > 100)
+      throw RapidError("", s.line, "AccSet needs Acc 20..100 % and Ramp 10..100 %");
     acc_factor_ = acc / 100.0;  // the ramp (jerk) is not modelled
     return true;
   }
   if (n == "velset") {
     const double over = eval(positional(0)).num;
     const double vmax = eval(positional(1)).num;
-    if (over <= 0 || over > 100 || vmax <= 0) throw RapidError("", s.line, "VelSet needs Override 0..100 % and Max > 0 mm/s");
+    if (over <= 0 || over > 100 || vmax <= 0)
+      throw RapidError("", s.line, "VelSet needs Override 0..100 % and Max > 0 mm/s");
     vel_override_ = over / 100.0;
     vel_max_ = vmax * 1e-3;
     return true;
@@ -415,10 +451,18 @@ bool RapidTask::executeStatement(const Statement& s) {
   // Procedure call: local routine of this module first, then global routines.
   const Routine* target = nullptr;
   std::size_t target_mod = 0;
-  for (const auto& r : modules_[mod].routines) if (lower(r.name) == n) { target = &r; target_mod = mod; }
+  for (const auto& r : modules_[mod].routines)
+    if (lower(r.name) == n) {
+      target = &r;
+      target_mod = mod;
+    }
   if (!target) {
     for (std::size_t k = 0; k < modules_.size() && !target; ++k)
-      for (const auto& r : modules_[k].routines) if (!r.local && lower(r.name) == n) { target = &r; target_mod = k; }
+      for (const auto& r : modules_[k].routines)
+        if (!r.local && lower(r.name) == n) {
+          target = &r;
+          target_mod = k;
+        }
   }
   if (!target) throw RapidError("", s.line, "unknown procedure '" + s.name + "'");
   if (frames_.size() > 200) throw RapidError("", s.line, "call stack too deep (recursion?)");

@@ -46,13 +46,12 @@ std::string shapeError(const Value& v, const std::string& type) {
   return "";
 }
 
-
 const std::map<std::string, Signature>& instructions() {
   static const std::map<std::string, Signature> sig = [] {
     std::map<std::string, Signature> m;
-    const std::map<std::string, Param> move_opts = {
-        {"conc", {""}}, {"id", {"num"}}, {"v", {"num"}}, {"t", {"num"}}, {"z", {"num"}},
-        {"inpos", {"any"}}, {"wobj", {"wobjdata"}}, {"corr", {""}}, {"tload", {"loaddata"}}};
+    const std::map<std::string, Param> move_opts = {{"conc", {""}},         {"id", {"num"}}, {"v", {"num"}},
+                                                    {"t", {"num"}},         {"z", {"num"}},  {"inpos", {"any"}},
+                                                    {"wobj", {"wobjdata"}}, {"corr", {""}},  {"tload", {"loaddata"}}};
     m["movel"] = {{"robtarget", "speeddata", "zonedata", "tooldata"}, move_opts, true};
     m["movej"] = {{"robtarget", "speeddata", "zonedata", "tooldata"}, move_opts, true};
     auto absj = move_opts;
@@ -64,8 +63,7 @@ const std::map<std::string, Signature>& instructions() {
     m["triggj"] = {{"robtarget", "speeddata", "triggdata", "zonedata", "tooldata"}, trigg, true};
     m["triggio"] = {{"triggdata", "num", "num"},
                     {{"time", {""}}, {"start", {""}}, {"dop", {"signaldo"}}, {"dodelay", {"num"}}}};
-    m["triggequip"] = {{"triggdata", "num", "num", "num"},
-                       {{"start", {""}}, {"dop", {"signaldo"}}}};
+    m["triggequip"] = {{"triggdata", "num", "num", "num"}, {{"start", {""}}, {"dop", {"signaldo"}}}};
     m["setdo"] = {{"signaldo", "num"}, {{"sdelay", {"num"}}, {"sync", {""}}}};
     m["set"] = {{"signaldo"}, {}};
     m["reset"] = {{"signaldo"}, {}};
@@ -88,20 +86,33 @@ const std::map<std::string, Signature>& instructions() {
 const std::map<std::string, std::pair<std::string, Value>>& predefined() {
   static const std::map<std::string, std::pair<std::string, Value>> p = [] {
     std::map<std::string, std::pair<std::string, Value>> m;
-    auto agg = [](std::vector<Value> items) { Value v; v.kind = Value::Kind::Aggregate; v.items = std::move(items); return v; };
-    auto nums = [&](std::vector<double> xs) { std::vector<Value> items; for (double x : xs) items.push_back(Value::ofNum(x)); return agg(items); };
+    auto agg = [](std::vector<Value> items) {
+      Value v;
+      v.kind = Value::Kind::Aggregate;
+      v.items = std::move(items);
+      return v;
+    };
+    auto nums = [&](std::vector<double> xs) {
+      std::vector<Value> items;
+      for (double x : xs) items.push_back(Value::ofNum(x));
+      return agg(items);
+    };
     auto zone = [&](bool fine, double tcp, double ori, double eax, double zori, double leax, double reax) {
-      return agg({Value::ofBool(fine), Value::ofNum(tcp), Value::ofNum(ori), Value::ofNum(eax), Value::ofNum(zori), Value::ofNum(leax), Value::ofNum(reax)});
+      return agg({Value::ofBool(fine), Value::ofNum(tcp), Value::ofNum(ori), Value::ofNum(eax), Value::ofNum(zori),
+                  Value::ofNum(leax), Value::ofNum(reax)});
     };
     m["fine"] = {"zonedata", zone(true, 0, 0, 0, 0, 0, 0)};
     m["z0"] = {"zonedata", zone(false, 0.3, 0.3, 0.3, 0.03, 0.3, 0.03)};
     for (int z : {1, 5, 10, 15, 20, 30, 40, 50, 60, 80, 100, 150, 200})
       m["z" + std::to_string(z)] = {"zonedata", zone(false, z, 1.5 * z, 1.5 * z, 0.15 * z, 1.5 * z, 0.15 * z)};
-    for (int v : {5, 10, 20, 30, 40, 50, 60, 80, 100, 150, 200, 300, 400, 500, 600, 800, 1000, 1500, 2000, 2500, 3000, 4000, 5000, 6000, 7000})
-      m["v" + std::to_string(v)] = {"speeddata", nums({double(v), kSpeedOrientation, kSpeedLinearExternal, kSpeedRotationalExternal})};
+    for (int v : {5,   10,  20,  30,   40,   50,   60,   80,   100,  150,  200,  300, 400,
+                  500, 600, 800, 1000, 1500, 2000, 2500, 3000, 4000, 5000, 6000, 7000})
+      m["v" + std::to_string(v)] = {
+          "speeddata", nums({double(v), kSpeedOrientation, kSpeedLinearExternal, kSpeedRotationalExternal})};
     m["vmax"] = {"speeddata", nums({7000, kSpeedOrientation, kSpeedLinearExternal, kSpeedRotationalExternal})};
     const Value pose0 = agg({nums({0, 0, 0}), nums({1, 0, 0, 0})});
-    const Value load0 = agg({Value::ofNum(0.001), nums({0, 0, 0.001}), nums({1, 0, 0, 0}), Value::ofNum(0), Value::ofNum(0), Value::ofNum(0)});
+    const Value load0 = agg({Value::ofNum(0.001), nums({0, 0, 0.001}), nums({1, 0, 0, 0}), Value::ofNum(0),
+                             Value::ofNum(0), Value::ofNum(0)});
     m["load0"] = {"loaddata", load0};
     m["tool0"] = {"tooldata", agg({Value::ofBool(true), pose0, load0})};
     m["wobj0"] = {"wobjdata", agg({Value::ofBool(false), Value::ofBool(true), Value::ofString(""), pose0, pose0})};

@@ -28,8 +28,7 @@ RapidScanOptions::RapidScanOptions() {
 }
 
 // --- print program ------------------------------------------------------------------------------
-std::vector<RapidModule> generateRapidPrintProgram(const ToolPath& path,
-                                                   const RapidPrintOptions& options) {
+std::vector<RapidModule> generateRapidPrintProgram(const ToolPath& path, const RapidPrintOptions& options) {
   if (path.segments.empty()) fail("tool path is empty");
   validateCommon(options);
   requireOutputs([&] {
@@ -59,8 +58,7 @@ std::vector<RapidModule> generateRapidPrintProgram(const ToolPath& path,
   prog.on_lag = options.laser_on_lag;
   prog.off_lag = options.laser_off_lag;
   prog.off_outputs.push_back(options.laser_output);
-  prog.off_outputs.insert(prog.off_outputs.end(), options.process_outputs.begin(),
-                          options.process_outputs.end());
+  prog.off_outputs.insert(prog.off_outputs.end(), options.process_outputs.begin(), options.process_outputs.end());
   prog.process_outputs = options.process_outputs;
   prog.settle_time = options.process_settle_time;
   prog.fine_point_switching = fine_points;
@@ -116,10 +114,9 @@ std::vector<RapidModule> generateRapidPrintProgram(const ToolPath& path,
     have_position = true;
   }
   if (prog.moves.empty()) fail("tool path has no segment longer than 1 um");
-  prog.header.push_back("Segments: " + std::to_string(path.segments.size()) + " (laser on " +
-                        std::to_string(on_count) + ", off " + std::to_string(off_count) +
-                        ", dropped < 1 um " + std::to_string(dropped) + "); tracks: " +
-                        std::to_string(tracks) + "; moves: " + std::to_string(prog.moves.size()) + ".");
+  prog.header.push_back("Segments: " + std::to_string(path.segments.size()) + " (laser on " + std::to_string(on_count) +
+                        ", off " + std::to_string(off_count) + ", dropped < 1 um " + std::to_string(dropped) +
+                        "); tracks: " + std::to_string(tracks) + "; moves: " + std::to_string(prog.moves.size()) + ".");
   prog.header.push_back("Laser-on length " + mm(on_length) + " mm, travel length " + mm(off_length) +
                         " mm (segments only).");
   if (prog.fine_point_switching) {
@@ -128,10 +125,10 @@ std::vector<RapidModule> generateRapidPrintProgram(const ToolPath& path,
   } else {
     std::string laser = options.laser_on_lag == 0.0 && options.laser_off_lag == 0.0
                             ? "TriggIO"
-                            : "TriggEquip (lag on " + formatRapidFixed(options.laser_on_lag, 3) +
-                                  " s, off " + formatRapidFixed(options.laser_off_lag, 3) + " s)";
-    prog.header.push_back("Laser output " + options.laser_output + " switched on path positions by " +
-                          laser + " + TriggL.");
+                            : "TriggEquip (lag on " + formatRapidFixed(options.laser_on_lag, 3) + " s, off " +
+                                  formatRapidFixed(options.laser_off_lag, 3) + " s)";
+    prog.header.push_back("Laser output " + options.laser_output + " switched on path positions by " + laser +
+                          " + TriggL.");
   }
   return emit(prog);
 }
@@ -178,9 +175,10 @@ std::vector<RapidModule> generateRapidScanProgram(const std::vector<ScanPass>& p
   }
   prog.header.push_back("Passes: " + std::to_string(passes.size()) + ", scanned length " + mm(length) +
                         " mm; moves: " + std::to_string(prog.moves.size()) + ".");
-  prog.header.push_back("Scan trigger " + options.scan_trigger_output + " is 1 during each pass "
-                        "(TriggIO + TriggL); laser output " + options.laser_output +
-                        " stays 0 throughout.");
+  prog.header.push_back("Scan trigger " + options.scan_trigger_output +
+                        " is 1 during each pass "
+                        "(TriggIO + TriggL); laser output " +
+                        options.laser_output + " stays 0 throughout.");
   return emit(prog);
 }
 
@@ -196,8 +194,7 @@ std::string makeRapidProgramFile(const std::vector<RapidModule>& modules) {
   return text;
 }
 
-std::vector<std::string> writeRapidProgram(const std::vector<RapidModule>& modules,
-                                           const std::string& directory,
+std::vector<std::string> writeRapidProgram(const std::vector<RapidModule>& modules, const std::string& directory,
                                            const std::string& program_name) {
   requireIdentifier(program_name, "program_name");
   const std::string pgf = makeRapidProgramFile(modules);

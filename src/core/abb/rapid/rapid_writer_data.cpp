@@ -11,9 +11,7 @@ namespace laam {
 namespace rapid {
 namespace writer {
 
-[[noreturn]] void fail(const std::string& message) {
-  throw std::invalid_argument("RAPID writer: " + message);
-}
+[[noreturn]] void fail(const std::string& message) { throw std::invalid_argument("RAPID writer: " + message); }
 
 // --- input checks ---------------------------------------------------------------------------------
 bool isPrintableAscii(const std::string& s) {
@@ -47,8 +45,7 @@ std::string rapidString(const std::string& value, const std::string& what) {
 }
 
 // Comment lines ("! text"), wrapped at kCommentWidth; printable ASCII only.
-void appendComment(std::string& out, const std::string& indent, const std::string& text,
-                   const std::string& what) {
+void appendComment(std::string& out, const std::string& indent, const std::string& text, const std::string& what) {
   if (!isPrintableAscii(text)) {
     fail(what + " must be printable ASCII (no control characters, no non-ASCII)");
   }
@@ -66,9 +63,9 @@ void appendComment(std::string& out, const std::string& indent, const std::strin
     std::string word = text.substr(i, j - i);
     i = j;
     while (!word.empty()) {
-      const std::size_t room = line.empty()                        ? kCommentWidth
+      const std::size_t room = line.empty()                       ? kCommentWidth
                                : line.size() + 1 >= kCommentWidth ? 0
-                                                                   : kCommentWidth - line.size() - 1;
+                                                                  : kCommentWidth - line.size() - 1;
       if (word.size() <= room) {
         line += (line.empty() ? "" : " ") + word;
         word.clear();
@@ -108,8 +105,7 @@ void requireSpeed(double v, const std::string& what) {
   }
   if (v < kMinSpeed) fail(what + " is below 1e-6 m/s (0.001 mm/s), the output resolution");
   if (v > kMaxSpeed) {
-    fail(what + " " + formatRapidFixed(v, 3) +
-         " m/s exceeds 7 m/s (the API is in m/s, not mm/s)");
+    fail(what + " " + formatRapidFixed(v, 3) + " m/s exceeds 7 m/s (the API is in m/s, not mm/s)");
   }
 }
 
@@ -176,13 +172,11 @@ std::string quaternionText(const Eigen::Quaterniond& q_in, const std::string& wh
   Eigen::Vector4d c(q_in.w(), q_in.x(), q_in.y(), q_in.z());
   if (!c.allFinite() || c.norm() < 1e-9) fail(what + " is not a valid (non-zero) quaternion");
   c.normalize();
-  return "[" + formatRapidFixed(c[0], 6) + "," + formatRapidFixed(c[1], 6) + "," +
-         formatRapidFixed(c[2], 6) + "," + formatRapidFixed(c[3], 6) + "]";
+  return "[" + formatRapidFixed(c[0], 6) + "," + formatRapidFixed(c[1], 6) + "," + formatRapidFixed(c[2], 6) + "," +
+         formatRapidFixed(c[3], 6) + "]";
 }
 
-std::string positionText(const Point3& p) {
-  return "[" + mm(p.x()) + "," + mm(p.y()) + "," + mm(p.z()) + "]";
-}
+std::string positionText(const Point3& p) { return "[" + mm(p.x()) + "," + mm(p.y()) + "," + mm(p.z()) + "]"; }
 
 std::string frameText(const RapidFrame& f, const std::string& what) {
   requirePoint(f.position, what + " position");
@@ -200,8 +194,8 @@ std::string padded(std::size_t n, std::size_t width) {
 }
 
 std::string speedNameFor(std::vector<std::pair<std::string, double>>& speeds,
-                         std::map<long long, std::string>& by_value, double speed,
-                         const std::string& base, bool numbered) {
+                         std::map<long long, std::string>& by_value, double speed, const std::string& base,
+                         bool numbered) {
   const long long key = std::llround(speed * 1e6);  // um/s
   auto it = by_value.find(key);
   if (it != by_value.end()) return it->second;
@@ -220,26 +214,24 @@ std::string eaxText(const std::optional<double>& rad) {
 
 std::string robtargetText(const Point3& p, const RapidTargetOptions& t) {
   return "[" + positionText(p) + "," + quaternionText(t.orientation, "target.orientation") + ",[" +
-         std::to_string(t.conf[0]) + "," + std::to_string(t.conf[1]) + "," +
-         std::to_string(t.conf[2]) + "," + std::to_string(t.conf[3]) + "],[" +
-         eaxText(t.positioner_eax_a) + "," + eaxText(t.positioner_eax_b) + "," + kUnusedAxisText +
-         "," + kUnusedAxisText + "," + kUnusedAxisText + "," + kUnusedAxisText + "]]";
+         std::to_string(t.conf[0]) + "," + std::to_string(t.conf[1]) + "," + std::to_string(t.conf[2]) + "," +
+         std::to_string(t.conf[3]) + "],[" + eaxText(t.positioner_eax_a) + "," + eaxText(t.positioner_eax_b) + "," +
+         kUnusedAxisText + "," + kUnusedAxisText + "," + kUnusedAxisText + "," + kUnusedAxisText + "]]";
 }
 
 std::string toolText(const RapidToolOptions& t) {
   const Eigen::Quaterniond q = t.orientation.normalized();
   const Point3 tcp = t.head_offset + t.standoff * (q * Eigen::Vector3d::UnitZ());
   RapidFrame tframe{tcp, q};
-  return "[" + boolText(t.robhold) + "," + frameText(tframe, "tool frame") + ",[" +
-         formatRapidFixed(t.mass, 3) + "," + positionText(t.centre_of_gravity) +
-         ",[1.000000,0.000000,0.000000,0.000000]," + formatRapidFixed(t.inertia.x(), 6) + "," +
-         formatRapidFixed(t.inertia.y(), 6) + "," + formatRapidFixed(t.inertia.z(), 6) + "]]";
+  return "[" + boolText(t.robhold) + "," + frameText(tframe, "tool frame") + ",[" + formatRapidFixed(t.mass, 3) + "," +
+         positionText(t.centre_of_gravity) + ",[1.000000,0.000000,0.000000,0.000000]," +
+         formatRapidFixed(t.inertia.x(), 6) + "," + formatRapidFixed(t.inertia.y(), 6) + "," +
+         formatRapidFixed(t.inertia.z(), 6) + "]]";
 }
 
 std::string wobjText(const RapidWorkObjectOptions& w) {
-  return "[" + boolText(w.robhold) + "," + boolText(w.ufprog) + "," +
-         rapidString(w.ufmec, "wobj.ufmec") + "," + frameText(w.uframe, "wobj.uframe") + "," +
-         frameText(w.oframe, "wobj.oframe") + "]";
+  return "[" + boolText(w.robhold) + "," + boolText(w.ufprog) + "," + rapidString(w.ufmec, "wobj.ufmec") + "," +
+         frameText(w.uframe, "wobj.uframe") + "," + frameText(w.oframe, "wobj.oframe") + "]";
 }
 
 std::string speedText(double speed) {
@@ -247,15 +239,14 @@ std::string speedText(double speed) {
          formatRapidFixed(kSpeedLinearExternal, 3) + "," + formatRapidFixed(kSpeedRotationalExternal, 3) + "]";
 }
 
-std::string triggText(const std::string& name, bool at_start, double lag,
-                      const std::string& output, int value) {
+std::string triggText(const std::string& name, bool at_start, double lag, const std::string& output, int value) {
   // Distance 0 mm from the start (\Start) or from the end point of the TriggL movement.
   if (lag == 0.0) {
     return "TriggIO " + name + ", 0" + (at_start ? " \\Start" : "") + " \\DOp:=" + output + ", " +
            std::to_string(value) + ";";
   }
-  return "TriggEquip " + name + ", 0" + (at_start ? " \\Start" : "") + ", " +
-         formatRapidFixed(lag, 3) + " \\DOp:=" + output + ", " + std::to_string(value) + ";";
+  return "TriggEquip " + name + ", 0" + (at_start ? " \\Start" : "") + ", " + formatRapidFixed(lag, 3) +
+         " \\DOp:=" + output + ", " + std::to_string(value) + ";";
 }
 
 }  // namespace writer

@@ -39,22 +39,26 @@ std::vector<RapidModule> emit(Program& prog) {
     std::string text;
     text += "MODULE " + plan.name + "\n";
     if (m == 0) {
-      appendComment(text, "  ", "laam_correction RAPID " + prog.kind +
-                                     " program, generated; do not edit by hand.", "header");
+      appendComment(text, "  ", "laam_correction RAPID " + prog.kind + " program, generated; do not edit by hand.",
+                    "header");
       if (!o.comment.empty()) appendComment(text, "  ", o.comment, "comment");
       for (const auto& h : prog.header) appendComment(text, "  ", h, "header");
-      appendComment(text, "  ", "Units: mm, mm/s, deg, kg; orientations [q1,q2,q3,q4] = [w,x,y,z].",
-                    "header");
+      appendComment(text, "  ", "Units: mm, mm/s, deg, kg; orientations [q1,q2,q3,q4] = [w,x,y,z].", "header");
       if (modules.size() > 1) {
         std::string list;
         for (std::size_t k = 1; k < modules.size(); ++k) list += (k > 1 ? ", " : "") + modules[k].name;
-        appendComment(text, "  ", "Modules: " + std::to_string(modules.size()) + ". Load all into "
-                      "the same task before starting main (program file .pgf): " + list + ".", "header");
+        appendComment(text, "  ",
+                      "Modules: " + std::to_string(modules.size()) +
+                          ". Load all into "
+                          "the same task before starting main (program file .pgf): " +
+                          list + ".",
+                      "header");
       }
     } else {
-      appendComment(text, "  ", "laam_correction RAPID " + prog.kind + " program, module " +
-                    std::to_string(m + 1) + " of " + std::to_string(modules.size()) +
-                    "; generated. Routines called from main() in module " + modules[0].name + ".",
+      appendComment(text, "  ",
+                    "laam_correction RAPID " + prog.kind + " program, module " + std::to_string(m + 1) + " of " +
+                        std::to_string(modules.size()) + "; generated. Routines called from main() in module " +
+                        modules[0].name + ".",
                     "header");
     }
 
@@ -79,9 +83,11 @@ std::vector<RapidModule> emit(Program& prog) {
     }
 
     if (m == 0) {
-      appendComment(text, "  ", std::string(prog.kind == "print" ? "Laser head: TCP at the nozzle focus"
-                                                                  : "Line scanner: TCP at the sensor TCP") +
-                    ", stand-off " + mm(o.tool.standoff) + " mm along tool z.", "header");
+      appendComment(text, "  ",
+                    std::string(prog.kind == "print" ? "Laser head: TCP at the nozzle focus"
+                                                     : "Line scanner: TCP at the sensor TCP") +
+                        ", stand-off " + mm(o.tool.standoff) + " mm along tool z.",
+                    "header");
       text += "  PERS tooldata " + o.tool.name + ":=" + toolText(o.tool) + ";\n";
       appendComment(text, "  ", "Work object on the positioner (ufprog FALSE: coordinated with ufmec).", "header");
       text += "  PERS wobjdata " + o.wobj.name + ":=" + wobjText(o.wobj) + ";\n";
@@ -132,16 +138,20 @@ std::vector<RapidModule> emit(Program& prog) {
     for (std::size_t r : plan.routines) {
       const RoutinePlan& rt = routines[r];
       text += "\n  PROC " + rt.name + "()\n";
-      appendComment(text, "    ", "Moves " + std::to_string(rt.first + 1) + "-" + std::to_string(rt.last) +
-                    " of " + std::to_string(n) + ".", "routine");
+      appendComment(
+          text, "    ",
+          "Moves " + std::to_string(rt.first + 1) + "-" + std::to_string(rt.last) + " of " + std::to_string(n) + ".",
+          "routine");
       bool r_on = false, r_off = false;
       for (std::size_t i = rt.first; i < rt.last; ++i) {
         r_on = r_on || moves[i].run_start;
         r_off = r_off || moves[i].run_end;
       }
       // Trigger set-up in every routine that uses it, so each routine is self-contained.
-      if (r_on && !prog.fine_point_switching) text += "    " + triggText(prog.trig_on, true, prog.on_lag, prog.switched_output, 1) + "\n";
-      if (r_off && !prog.fine_point_switching) text += "    " + triggText(prog.trig_off, false, prog.off_lag, prog.switched_output, 0) + "\n";
+      if (r_on && !prog.fine_point_switching)
+        text += "    " + triggText(prog.trig_on, true, prog.on_lag, prog.switched_output, 1) + "\n";
+      if (r_off && !prog.fine_point_switching)
+        text += "    " + triggText(prog.trig_off, false, prog.off_lag, prog.switched_output, 0) + "\n";
       for (std::size_t i = rt.first; i < rt.last; ++i) {
         const Move& mv = moves[i];
         if (!mv.comment.empty()) appendComment(text, "    ", mv.comment, "move comment");
@@ -151,15 +161,15 @@ std::vector<RapidModule> emit(Program& prog) {
           // run's last move ends in a fine point, then switch off.
           if (mv.run_start) {
             text += "    SetDO " + prog.switched_output + ", 1;\n";
-            if (prog.fine_point_dwell > 0.0) text += "    WaitTime " + formatRapidFixed(prog.fine_point_dwell, 3) + ";\n";
+            if (prog.fine_point_dwell > 0.0)
+              text += "    WaitTime " + formatRapidFixed(prog.fine_point_dwell, 3) + ";\n";
           }
           text += "    MoveL " + targetName(i) + ", " + mv.speed + ", " + zone + ", " + tool_wobj + "\n";
           if (mv.run_end) text += "    SetDO " + prog.switched_output + ", 0;\n";
         } else if (mv.on && (mv.run_start || mv.run_end)) {
           std::string trig = mv.run_start ? prog.trig_on : prog.trig_off;
           if (mv.run_start && mv.run_end) trig += " \\T2:=" + prog.trig_off;
-          text += "    TriggL " + targetName(i) + ", " + mv.speed + ", " + trig + ", " + zone + ", " +
-                  tool_wobj + "\n";
+          text += "    TriggL " + targetName(i) + ", " + mv.speed + ", " + trig + ", " + zone + ", " + tool_wobj + "\n";
         } else {
           text += "    MoveL " + targetName(i) + ", " + mv.speed + ", " + zone + ", " + tool_wobj + "\n";
         }

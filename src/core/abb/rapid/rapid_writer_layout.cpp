@@ -65,8 +65,8 @@ Layout planLayout(Program& prog) {
   if (routines.size() > L) {
     const std::size_t group_count = (routines.size() + L - 1) / L;
     if (group_count > L) {
-      fail("path too long: " + std::to_string(n) + " moves need more than " +
-           std::to_string(L) + "x" + std::to_string(L) + " routines; raise max_targets_per_routine");
+      fail("path too long: " + std::to_string(n) + " moves need more than " + std::to_string(L) + "x" +
+           std::to_string(L) + " routines; raise max_targets_per_routine");
     }
     const std::size_t gwidth = std::max<std::size_t>(3, std::to_string(group_count).size());
     for (std::size_t g = 0; g < group_count; ++g) {

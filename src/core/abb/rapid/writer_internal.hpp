@@ -17,12 +17,12 @@ namespace rapid {
 namespace writer {
 
 // --- limits ---------------------------------------------------------------------------------------
-constexpr std::size_t kCommentWidth = 76;   // wrap width of generated comment text
-constexpr double kMaxCoordinate = 10.0;     // m: larger is a unit error (mm passed as m)
-constexpr double kMaxSpeed = 7.0;           // m/s: v7000, the largest predefined speeddata
-constexpr double kMinSpeed = 1e-6;          // m/s: 0.001 mm/s, the output resolution
-constexpr double kMaxLag = 1.0;             // s: TriggEquip EquipLag sanity bound
-constexpr double kMaxSettleTime = 3600.0;   // s
+constexpr std::size_t kCommentWidth = 76;  // wrap width of generated comment text
+constexpr double kMaxCoordinate = 10.0;    // m: larger is a unit error (mm passed as m)
+constexpr double kMaxSpeed = 7.0;          // m/s: v7000, the largest predefined speeddata
+constexpr double kMinSpeed = 1e-6;         // m/s: 0.001 mm/s, the output resolution
+constexpr double kMaxLag = 1.0;            // s: TriggEquip EquipLag sanity bound
+constexpr double kMaxSettleTime = 3600.0;  // s
 constexpr const char* kApproachName = "pLaamApproach";
 constexpr const char* kRetractName = "pLaamRetract";
 constexpr const char* kTravelSpeedName = "vLaamTravel";
@@ -47,8 +47,7 @@ std::string mm(double metres);
 // A RAPID string literal, quotes included: printable ASCII only, '"' and '\' doubled.
 std::string rapidString(const std::string& value, const std::string& what);
 // Comment lines ("! text"), wrapped at kCommentWidth; printable ASCII only.
-void appendComment(std::string& out, const std::string& indent, const std::string& text,
-                   const std::string& what);
+void appendComment(std::string& out, const std::string& indent, const std::string& text, const std::string& what);
 std::string quaternionText(const Eigen::Quaterniond& q, const std::string& what);
 std::string positionText(const Point3& p);
 std::string frameText(const RapidFrame& f, const std::string& what);
@@ -59,8 +58,7 @@ std::string wobjText(const RapidWorkObjectOptions& w);
 // The declaration value of a speeddata with v_tcp in m/s: "[v_tcp,v_ori,v_leax,v_reax]".
 std::string speedText(double speed);
 // TriggIO (lag 0) or TriggEquip set-up of `name`, at the start or the end of the TriggL.
-std::string triggText(const std::string& name, bool at_start, double lag, const std::string& output,
-                      int value);
+std::string triggText(const std::string& name, bool at_start, double lag, const std::string& output, int value);
 
 // --- program model ----------------------------------------------------------------------------------
 struct Move {
@@ -74,15 +72,15 @@ struct Move {
 
 struct Program {
   const RapidCommonOptions* options = nullptr;
-  std::string kind;                        // "print" / "scan": header text
-  std::vector<std::string> header;         // extra header comment lines
+  std::string kind;                 // "print" / "scan": header text
+  std::vector<std::string> header;  // extra header comment lines
   std::vector<Move> moves;
   std::vector<std::pair<std::string, double>> speeds;  // name, m/s, in order of first use
-  std::string switched_output;             // laser (print) or scan trigger (scan)
+  std::string switched_output;                         // laser (print) or scan trigger (scan)
   std::string trig_on = kLaserOnTrigger;
   std::string trig_off = kLaserOffTrigger;
-  double on_lag = 0.0;   // s
-  double off_lag = 0.0;  // s
+  double on_lag = 0.0;                       // s
+  double off_lag = 0.0;                      // s
   std::vector<std::string> off_outputs;      // SetDO 0 at the start and end of main, in order
   std::vector<std::string> process_outputs;  // SetDO 1 after the approach
   double settle_time = 0.0;                  // s
@@ -92,8 +90,8 @@ struct Program {
 
 // The speeddata name for `speed` (m/s), declared on first use: `base` + a number if `numbered`.
 std::string speedNameFor(std::vector<std::pair<std::string, double>>& speeds,
-                         std::map<long long, std::string>& by_value, double speed,
-                         const std::string& base, bool numbered);
+                         std::map<long long, std::string>& by_value, double speed, const std::string& base,
+                         bool numbered);
 
 // --- layout (rapid_writer_layout.cpp) -------------------------------------------------------------
 struct RoutinePlan {

@@ -60,8 +60,7 @@ void expectGolden(const std::string& file, const std::string& text) {
     std::ofstream(path, std::ios::binary) << text;
   }
   std::ifstream probe(path);
-  ASSERT_TRUE(probe.good()) << "missing golden file " << path
-                            << " (run with LAAM_UPDATE_GOLDEN=1 to create it)";
+  ASSERT_TRUE(probe.good()) << "missing golden file " << path << " (run with LAAM_UPDATE_GOLDEN=1 to create it)";
   const std::string golden = readFile(path);
   EXPECT_EQ(golden, text) << "generated text differs from " << path;
 }
@@ -203,7 +202,8 @@ std::vector<std::string> allStaticViolations(const std::vector<RapidModule>& mod
     for (auto f : {asciiViolations, identifierViolations, stringViolations, structureViolations}) {
       for (const auto& e : f(m.text)) all.push_back(m.name + ": " + e);
     }
-    if (m.text.rfind("MODULE " + m.name + "\n", 0) != 0) all.push_back(m.name + ": MODULE line does not match the name");
+    if (m.text.rfind("MODULE " + m.name + "\n", 0) != 0)
+      all.push_back(m.name + ": MODULE line does not match the name");
   }
   return all;
 }
@@ -295,7 +295,8 @@ struct Interp {
       if (std::regex_match(line, m, setdo)) {
         setOutput(m[1], std::stoi(m[2]));
       } else if (std::regex_match(line, m, trio) || std::regex_match(line, m, treq)) {
-        if (!triggdecl.count({mod, m[1]})) ex.errors.push_back("triggdata not declared in module: " + std::string(m[1]));
+        if (!triggdecl.count({mod, m[1]}))
+          ex.errors.push_back("triggdata not declared in module: " + std::string(m[1]));
         trigg[{mod, m[1]}] = Trigg{m[2].matched, m[3], std::stoi(m[4])};
       } else if (std::regex_match(line, m, trl)) {
         std::vector<std::string> names{m[3]};
@@ -330,9 +331,8 @@ struct Interp {
     }
   }
 
-  void record(const std::string& instr, const std::string& mod, const std::string& target,
-              const std::string& speed, const std::string& zone, const std::string& tool,
-              const std::string& wobj, const std::string& routine) {
+  void record(const std::string& instr, const std::string& mod, const std::string& target, const std::string& speed,
+              const std::string& zone, const std::string& tool, const std::string& wobj, const std::string& routine) {
     if (!moved) {
       ex.outputs_at_first_move = ex.outputs;
       moved = true;
@@ -341,11 +341,15 @@ struct Interp {
     e.instruction = instr;
     e.target = target;
     auto t = targets.find({mod, target});
-    if (t == targets.end()) ex.errors.push_back("robtarget not declared in module " + mod + ": " + target);
-    else e.xyz = t->second;
+    if (t == targets.end())
+      ex.errors.push_back("robtarget not declared in module " + mod + ": " + target);
+    else
+      e.xyz = t->second;
     auto s = speeds.find({mod, speed});
-    if (s == speeds.end()) ex.errors.push_back("speeddata not declared in module " + mod + ": " + speed);
-    else e.speed_mm_s = s->second;
+    if (s == speeds.end())
+      ex.errors.push_back("speeddata not declared in module " + mod + ": " + speed);
+    else
+      e.speed_mm_s = s->second;
     if (!globals.count(tool)) ex.errors.push_back("tool not declared: " + tool);
     if (!globals.count(wobj)) ex.errors.push_back("wobj not declared: " + wobj);
     e.zone = zone;
@@ -424,8 +428,7 @@ void expectFineRule(const Execution& ex, const std::string& output, const std::s
   const std::size_t n = ex.moves.size();
   for (std::size_t i = 0; i < n; ++i) {
     const bool expect_fine = i == 0 || i + 2 >= n || ex.moves[i + 1].switch_on;
-    EXPECT_EQ(ex.moves[i].zone, expect_fine ? std::string("fine") : zone)
-        << "move " << i << " " << ex.moves[i].target;
+    EXPECT_EQ(ex.moves[i].zone, expect_fine ? std::string("fine") : zone) << "move " << i << " " << ex.moves[i].target;
     if (i + 1 < n && ex.moves[i].outputs.at(output) == 0 && ex.moves[i + 1].outputs.at(output) == 1) {
       EXPECT_EQ(ex.moves[i].zone, "fine") << "not fine before switch-on: move " << i;
     }
@@ -458,8 +461,9 @@ laam::RapidPrintOptions optionsVariant() {
   laam::RapidPrintOptions o;
   o.module_name = "LAAM_OPT";
   o.routine_prefix = "optTrack";
-  o.comment = "Golden test: TriggEquip lags, powder and gas outputs, positioner at 30/-90 deg, "
-              "split into two modules.";
+  o.comment =
+      "Golden test: TriggEquip lags, powder and gas outputs, positioner at 30/-90 deg, "
+      "split into two modules.";
   o.laser_on_lag = 0.04;
   o.laser_off_lag = 0.015;
   o.process_outputs = {"doPowderOn", "doGasOn"};

@@ -53,14 +53,14 @@ struct ExecMove {
   std::string xyz;          // "x,y,z" text in mm
   std::string zone;
   double speed_mm_s = 0.0;
-  bool switch_on = false;  // a \Start trigger sets an output to 1 at the start of this move
+  bool switch_on = false;              // a \Start trigger sets an output to 1 at the start of this move
   std::map<std::string, int> outputs;  // during the move
 };
 
 struct Execution {
   std::vector<ExecMove> moves;
-  std::map<std::string, int> outputs;                 // at the end
-  std::map<std::string, int> outputs_at_first_move;   // before the first move starts
+  std::map<std::string, int> outputs;                // at the end
+  std::map<std::string, int> outputs_at_first_move;  // before the first move starts
   std::vector<std::string> errors;
   std::map<std::string, std::size_t> moves_per_routine;
   std::map<std::string, std::size_t> calls_per_routine;

@@ -20,8 +20,8 @@ ToolSegment seg(double x0, double y0, double x1, double y1, bool on, double spee
 // A 40 mm square printed as two tracks (two sides each) joined by a travel move.
 ToolPath square() {
   ToolPath p;
-  p.segments = {seg(0, 0, 0.04, 0, true), seg(0.04, 0, 0.04, 0.04, true),
-                seg(0.04, 0.04, 0.0, 0.04, false, 0.05), seg(0.0, 0.04, 0.0, 0.0, true)};
+  p.segments = {seg(0, 0, 0.04, 0, true), seg(0.04, 0, 0.04, 0.04, true), seg(0.04, 0.04, 0.0, 0.04, false, 0.05),
+                seg(0.0, 0.04, 0.0, 0.0, true)};
   return p;
 }
 
@@ -92,9 +92,9 @@ TEST(ProgramValidator, PrintNeedsDepositionAndScanNeverDeposits) {
 
 TEST(ProgramValidator, TrackCountFollowsWriterRules) {
   ToolPath p;
-  p.segments = {seg(0, 0, 0.01, 0, true), seg(0.01, 0, 0.01, 0, false),  // dropped travel splits
+  p.segments = {seg(0, 0, 0.01, 0, true), seg(0.01, 0, 0.01, 0, false),    // dropped travel splits
                 seg(0.01, 0, 0.02, 0, true), seg(0.03, 0, 0.04, 0, true),  // gap splits
-                seg(0.04, 0, 0.05, 0, true)};                               // continues
+                seg(0.04, 0, 0.05, 0, true)};                              // continues
   EXPECT_EQ(countDepositionTracks(p), 3u);
   const auto modules = generateRapidPrintProgram(p);
   EXPECT_TRUE(validateRapidLaserSwitching(modules, "doLaserOn", 3));

@@ -44,7 +44,7 @@ struct Sample {
   double t;
   Eigen::Vector3d tcp;  // m, in the work object
   int laser;
-  double speed;         // m/s
+  double speed;  // m/s
 };
 
 struct ProgramRun {
@@ -54,7 +54,8 @@ struct ProgramRun {
   bool ended = false;
 };
 
-ProgramRun runProgram(const std::vector<std::string>& modules, double max_time = 120.0, const std::string& laser = "doLaserOn") {
+ProgramRun runProgram(const std::vector<std::string>& modules, double max_time = 120.0,
+                      const std::string& laser = "doLaserOn") {
   RapidProgram program(kSignals);
   for (const auto& m : modules) program.loadModule(m, "", false);
   RapidTask task(laam::rapid::MotionConfig{}, kSignals);
@@ -160,13 +161,14 @@ TEST(RapidParser, AcceptsCommonInstructions) {
       "    VelSet 100, 5000;\n    AccSet 100, 100;\n    ConfL \\On;\n    SingArea \\Wrist;\n"
       "    n := 0;\n"
       "    FOR i FROM 1 TO 3 DO\n      n := n + i;\n    ENDFOR\n"
-      "    IF n = 6 AND NOT FALSE THEN\n      Set doGasOn;\n    ELSEIF n > 6 THEN\n      Reset doGasOn;\n    ELSE\n      TPWrite \"odd\";\n    ENDIF\n"
+      "    IF n = 6 AND NOT FALSE THEN\n      Set doGasOn;\n    ELSEIF n > 6 THEN\n      Reset doGasOn;\n    ELSE\n    "
+      "  TPWrite \"odd\";\n    ENDIF\n"
       "    WHILE n > 0 DO\n      n := n - 2;\n    ENDWHILE\n"
       "    MoveJ Offs(p1, 0, 0, 10), v100, z10, tT \\WObj:=wT;\n"
       "    MoveL [[0,0,40],[0,0,1,0],[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]], v50, fine, tT \\WObj:=wT;\n"
       "    WaitTime \\InPos, 0.1;\n    SetDO \\SDelay:=0.1, doPowderOn, 1;\n    other;\n",
       "  VAR num n:=0;\n");
-  const std::string full = text.substr(0, text.rfind("ENDMODULE")) ;
+  const std::string full = text.substr(0, text.rfind("ENDMODULE"));
   program.loadModule(full + "  LOCAL PROC other()\n    RETURN;\n  ENDPROC\nENDMODULE\n", "", false);
   EXPECT_NO_THROW(program.link());
 }
@@ -178,12 +180,14 @@ TEST(RapidParser, RefusesWhatAnIrc5Refuses) {
   expectRefused("MODULE A\n  CONST string s:=\"" + std::string(81, 'x') + "\";\nENDMODULE\n", "longer than 80", 2);
   expectRefused("MODULE A\n  PROC main()\n  ENDPROC\n  VAR num late:=1;\nENDMODULE\n", "after a routine", 4);
   expectRefused("MODULE A\n  VAR num x:=1;\n  VAR num x:=2;\nENDMODULE\n", "declared twice", 3);
-  expectRefused("MODULE A\n  CONST robtarget p:=[[0,0,0],[1,0,0,0],[0,0,0,0]];\nENDMODULE\n", "robtarget has 4 components", 2);
+  expectRefused("MODULE A\n  CONST robtarget p:=[[0,0,0],[1,0,0,0],[0,0,0,0]];\nENDMODULE\n",
+                "robtarget has 4 components", 2);
   expectRefused("MODULE A\n  CONST num k;\nENDMODULE\n", "needs an initial value", 2);
   expectRefused("MODULE A\n  CONST triggdata t:=1;\nENDMODULE\n", "must be declared VAR", 2);
   expectRefused("MODULE A\n  VAR num IF:=1;\nENDMODULE\n", "reserved word", 2);
   expectRefused("MODULE A\n  VAR foo x;\nENDMODULE\n", "unknown data type", 2);
-  expectRefused("MODULE A\n  CONST robtarget p:=[[0,0,0],[0.5,0,0,0],[0,0,0,0],[0,0,0,0,0,0]];\nENDMODULE\n", "unit quaternion", 2);
+  expectRefused("MODULE A\n  CONST robtarget p:=[[0,0,0],[0.5,0,0,0],[0,0,0,0],[0,0,0,0,0,0]];\nENDMODULE\n",
+                "unit quaternion", 2);
   expectRefused(wrap("    MoveL p1, v100, tT \\WObj:=wT;\n"), "takes 4 required arguments", 10);
   expectRefused(wrap("    MoveL p1, v100, fine, tT, \\WObj:=wT;\n"), "before an optional argument", 10);
   expectRefused(wrap("    MoveL p1, v100, fine, tT \\Foo:=wT;\n"), "no optional argument \\Foo", 10);
@@ -245,7 +249,8 @@ TEST(RapidInterpreter, LaserOnExactlyAlongLaserOnSegments) {
   EXPECT_GT(on_samples, 100);
   // The output switches at the track ends: on at (0,0), off at (0.03,0.03); on at (0,0.03), off at (0,0).
   std::vector<laam::rapid::IoEvent> laser;
-  for (const auto& e : run.events) if (e.signal == "doLaserOn") laser.push_back(e);
+  for (const auto& e : run.events)
+    if (e.signal == "doLaserOn") laser.push_back(e);
   std::vector<std::pair<int, Eigen::Vector3d>> expected = {
       {1, {0, 0, 0.0005}}, {0, {0.03, 0.03, 0.0005}}, {1, {0, 0.03, 0.0005}}, {0, {0, 0, 0.0005}}};
   std::vector<laam::rapid::IoEvent> changes;
@@ -263,17 +268,19 @@ TEST(RapidInterpreter, LaserOnExactlyAlongLaserOnSegments) {
   }
   // Print speed 20 mm/s reached, never exceeded by more than the discretisation.
   double vmax_on = 0;
-  for (const auto& s : run.samples) if (s.laser == 1) vmax_on = std::max(vmax_on, s.speed);
+  for (const auto& s : run.samples)
+    if (s.laser == 1) vmax_on = std::max(vmax_on, s.speed);
   EXPECT_NEAR(vmax_on, 0.020, 0.0005);
   EXPECT_EQ(run.samples.back().laser, 0);
 }
 
 TEST(RapidInterpreter, FinePointsStopZonePointsDoNot) {
   // p1 -> p2 (zone, collinear) -> p3 (fine): no stop at p2, a stop at p3.
-  const ProgramRun run = runProgram({wrap("    MoveJ p1, v100, fine, tT \\WObj:=wT;\n"
-                                   "    MoveL p2, v20, z5, tT \\WObj:=wT;\n"
-                                   "    MoveL p3, v20, fine, tT \\WObj:=wT;\n"
-                                   "    SetDO doGasOn, 1;\n")});
+  const ProgramRun run =
+      runProgram({wrap("    MoveJ p1, v100, fine, tT \\WObj:=wT;\n"
+                       "    MoveL p2, v20, z5, tT \\WObj:=wT;\n"
+                       "    MoveL p3, v20, fine, tT \\WObj:=wT;\n"
+                       "    SetDO doGasOn, 1;\n")});
   ASSERT_TRUE(run.errors.empty()) << run.errors.front();
   double speed_at_p2 = -1, settle_speed = 1;
   bool gas_before_p3 = false;
@@ -283,7 +290,7 @@ TEST(RapidInterpreter, FinePointsStopZonePointsDoNot) {
     }
     if (std::abs(s.tcp.x() - 0.080) < 1e-9) settle_speed = std::min(settle_speed, s.speed);
   }
-  EXPECT_LT(settle_speed, 1e-9);  // standing at the fine point
+  EXPECT_LT(settle_speed, 1e-9);           // standing at the fine point
   EXPECT_NEAR(speed_at_p2, 0.020, 0.001);  // passes the zone point at full speed
   // SetDO after the fine point happens only when the robot stands at p3.
   for (const auto& e : run.events) {
@@ -299,18 +306,22 @@ TEST(RapidInterpreter, FinePointsStopZonePointsDoNot) {
   while (first < run.samples.size() && (run.samples[first].tcp - Eigen::Vector3d(0, 0, 0.05)).norm() > 1e-9) ++first;
   ASSERT_LT(first, run.samples.size());
   for (std::size_t k = first + 1; k < run.samples.size(); ++k) {
-    EXPECT_LT(std::abs(run.samples[k].speed - run.samples[k - 1].speed), a * 0.004 * 1.5 + 1e-4) << "t=" << run.samples[k].t << " v=" << run.samples[k].speed << " prev " << run.samples[k - 1].speed << " x=" << run.samples[k].tcp.transpose();
+    EXPECT_LT(std::abs(run.samples[k].speed - run.samples[k - 1].speed), a * 0.004 * 1.5 + 1e-4)
+        << "t=" << run.samples[k].t << " v=" << run.samples[k].speed << " prev " << run.samples[k - 1].speed
+        << " x=" << run.samples[k].tcp.transpose();
   }
 }
 
 TEST(RapidInterpreter, TriggEquipLeadsByTheLag) {
-  const ProgramRun run = runProgram({wrap("    TriggEquip trOn, 10 \\Start, 0.1 \\DOp:=doLaserOn, 1;\n"
-                                   "    TriggIO trOff, 10 \\DOp:=doLaserOn, 0;\n"
-                                   "    MoveJ p1, v100, fine, tT \\WObj:=wT;\n"
-                                   "    TriggL p3, v20, trOn \\T2:=trOff, fine, tT \\WObj:=wT;\n")});
+  const ProgramRun run =
+      runProgram({wrap("    TriggEquip trOn, 10 \\Start, 0.1 \\DOp:=doLaserOn, 1;\n"
+                       "    TriggIO trOff, 10 \\DOp:=doLaserOn, 0;\n"
+                       "    MoveJ p1, v100, fine, tT \\WObj:=wT;\n"
+                       "    TriggL p3, v20, trOn \\T2:=trOff, fine, tT \\WObj:=wT;\n")});
   ASSERT_TRUE(run.errors.empty()) << run.errors.front();
   std::vector<laam::rapid::IoEvent> laser;
-  for (const auto& e : run.events) if (e.signal == "doLaserOn") laser.push_back(e);
+  for (const auto& e : run.events)
+    if (e.signal == "doLaserOn") laser.push_back(e);
   ASSERT_EQ(laser.size(), 2u);
   // On: 10 mm after the start minus 0.1 s * 20 mm/s = 8 mm; off: 10 mm before the end = 70 mm.
   EXPECT_NEAR(laser[0].tcp_in_wobj.x(), 0.008, 2e-4);
@@ -320,11 +331,12 @@ TEST(RapidInterpreter, TriggEquipLeadsByTheLag) {
 }
 
 TEST(RapidInterpreter, UnreachableTargetStopsWithErrorAndLaserOff) {
-  const ProgramRun run = runProgram({wrap("    MoveJ p1, v100, fine, tT \\WObj:=wT;\n"
-                                   "    SetDO doLaserOn, 1;\n"
-                                   "    MoveL p2, v100, fine, tT \\WObj:=wT;\n"
-                                   "    MoveL pFar, v100, fine, tT \\WObj:=wT;\n",
-                                   "  CONST robtarget pFar:=[[3000,0,50],[0,0,1,0],[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];\n")});
+  const ProgramRun run = runProgram(
+      {wrap("    MoveJ p1, v100, fine, tT \\WObj:=wT;\n"
+            "    SetDO doLaserOn, 1;\n"
+            "    MoveL p2, v100, fine, tT \\WObj:=wT;\n"
+            "    MoveL pFar, v100, fine, tT \\WObj:=wT;\n",
+            "  CONST robtarget pFar:=[[3000,0,50],[0,0,1,0],[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];\n")});
   ASSERT_EQ(run.errors.size(), 1u);
   EXPECT_NE(run.errors[0].find("outside reach"), std::string::npos) << run.errors[0];
   EXPECT_NE(run.errors[0].find(":14:"), std::string::npos) << run.errors[0];
@@ -365,7 +377,8 @@ TEST(RapidInterpreter, WaitTimeAndStopStart) {
 
 TEST(RapidInterpreter, JointsFollowTheInverseKinematics) {
   RapidProgram program(kSignals);
-  program.loadModule(wrap("    MoveJ p1, v100, fine, tT \\WObj:=wT;\n    MoveL p3, v50, fine, tT \\WObj:=wT;\n"), "", false);
+  program.loadModule(wrap("    MoveJ p1, v100, fine, tT \\WObj:=wT;\n    MoveL p3, v50, fine, tT \\WObj:=wT;\n"), "",
+                     false);
   RapidTask task(laam::rapid::MotionConfig{}, kSignals);
   task.resetProgramPointer(program);
   task.start();
@@ -388,7 +401,8 @@ TEST(RapidInterpreter, JointsFollowTheInverseKinematics) {
 TEST(RapidInterpreter, CoordinatedPositionerAndSplitModulesRun) {
   // Golden two-module program: positioner at tilt 30 deg / turntable -90 deg, TriggEquip lags,
   // process outputs with a settle time, three tracks across both modules.
-  const ProgramRun run = runProgram({readFixture("print_options_LAAM_OPT.mod"), readFixture("print_options_LAAM_OPT_M002.mod")});
+  const ProgramRun run =
+      runProgram({readFixture("print_options_LAAM_OPT.mod"), readFixture("print_options_LAAM_OPT_M002.mod")});
   ASSERT_TRUE(run.errors.empty()) << run.errors.front();
   EXPECT_TRUE(run.ended);
   int laser_on = 0, powder_on = 0;

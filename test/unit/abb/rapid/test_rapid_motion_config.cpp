@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "laam_correction/abb/rapid/rapid_print_config.hpp"
-#include "laam_correction/twin/rapid_twin.hpp"
 #include "laam_correction/io/yaml_param_source.hpp"
+#include "laam_correction/twin/rapid_twin.hpp"
 
 using namespace laam;
 
@@ -28,7 +28,9 @@ std::string writeTemp(const std::string& name, const std::string& text) {
   return path;
 }
 
-void expectNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { EXPECT_LT((a - b).norm(), 1e-12) << a.transpose() << " vs " << b.transpose(); }
+void expectNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  EXPECT_LT((a - b).norm(), 1e-12) << a.transpose() << " vs " << b.transpose();
+}
 
 }  // namespace
 
@@ -57,7 +59,8 @@ TEST(RapidMotionConfig, DefaultsAreTheCellsEmulatorMotion) {
   const RapidMotion motion;
   const std::string launch = readFile(std::string(LAAM_LAUNCH_DIR) + "/cell.launch");
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(launch, m, std::regex(R"(--acceleration\s+([0-9.eE+-]+)\s+--settle-time\s+([0-9.eE+-]+))")))
+  ASSERT_TRUE(
+      std::regex_search(launch, m, std::regex(R"(--acceleration\s+([0-9.eE+-]+)\s+--settle-time\s+([0-9.eE+-]+))")))
       << "cell.launch no longer passes --acceleration / --settle-time to abb_controller_emulator";
   EXPECT_DOUBLE_EQ(motion.controller.tcp_acceleration, std::stod(m[1]));
   EXPECT_DOUBLE_EQ(motion.controller.settle_time, std::stod(m[2]));

@@ -40,8 +40,7 @@ TEST(RapidWriterGolden, OptionsSplitOverModules) {
 }
 
 TEST(RapidWriterGolden, ScanTwoPasses) {
-  std::vector<laam::ScanPass> passes{{{0.0, -0.01, 0.1}, {0.03, -0.01, 0.1}},
-                                     {{0.03, 0.01, 0.1}, {0.0, 0.01, 0.1}}};
+  std::vector<laam::ScanPass> passes{{{0.0, -0.01, 0.1}, {0.03, -0.01, 0.1}}, {{0.03, 0.01, 0.1}, {0.0, 0.01, 0.1}}};
   const auto modules = laam::generateRapidScanProgram(passes);
   ASSERT_EQ(modules.size(), 1u);
   EXPECT_EQ(modules[0].name, "LAAM_SCAN");
