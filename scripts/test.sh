@@ -20,6 +20,8 @@ if ! catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/
   echo "0 passed, 1 failed"
   exit 1
 fi
+# The tree's formatting (.clang-format) is a test case of its own.
+bash "$ROOT/scripts/format.sh" --check --junit build/test_results/laam_correction/clang_format.xml || true
 # Show the failing and skipped tests' lines, then count every test case from the XML results.
 grep -E "^\[ +(FAILED|SKIPPED) +\]" "$ROOT/laam_ws/test.log" || true
 /usr/bin/python3 "$ROOT/scripts/count_results.py" build/test_results
