@@ -29,7 +29,6 @@
 #include "laam_correction/abb/program_runner.hpp"
 #include "laam_correction/abb/rapid/rapid_print_config.hpp"
 #include "laam_correction/abb/rws_client.hpp"
-#include "ros_support/bridge_conversions.hpp"
 #include "ros_support/goal_registry.hpp"
 #include "ros_support/msg_conversions.hpp"
 #include "ros_support/ros_param_source.hpp"
@@ -97,21 +96,12 @@ void RapidBridgeNodelet::onInit() {
   cb.egm_message = [this](const laam::EgmState& s) { onEgm(s); };
   cb.egm_joints = [this](const laam::EgmState& s) { onEgmJoints(s); };
   cb.feedback = [this](std::uint64_t id, const std::string& state, const std::string& program, double elapsed) {
-    auto goal = goals_.get(id);
-    laam_correction::ExecuteProgramFeedback fb;
-    fb.state = state;
-    fb.program = program;
-    fb.elapsed = elapsed;
-    if (goal) goal->publishFeedback(fb);
+    if (auto goal = goals_.get(id)) goal->publishFeedback(toExecuteFeedback(state, program, elapsed));
   };
   cb.job_done = [this](const laam::ProgramJob& j, const laam::ProgramOutcome& o) { onJobDone(j, o); };
   cb.job_dropped = [this](const laam::ProgramJob& job, const std::string& message, bool laser_off) {
-    auto goal = goals_.take(job.goal);  // ended before it started: aborted
-    laam_correction::ExecuteProgramResult result;
-    result.message = message;
-    result.program = job.modules.empty() ? std::string() : job.modules.front().name;
-    result.laser_off_confirmed = laser_off;
-    if (goal) goal->setAborted(result, message);
+    // Ended before it started: aborted.
+    if (auto goal = goals_.take(job.goal)) goal->setAborted(toDroppedResult(job, message, laser_off), message);
   };
   cb.now = [] { return ros::Time::now().toSec(); };  // ROS time: feedback elapsed, result duration
   rws_ = std::make_unique<laam::RwsClient>(rws_options_);

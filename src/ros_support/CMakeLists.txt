@@ -10,6 +10,6 @@ set_target_properties(laam_ros_support PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(laam_ros_support PUBLIC
   ${PROJECT_SOURCE_DIR}/src ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
 target_compile_options(laam_ros_support PRIVATE ${LAAM_WARNINGS})
-target_link_libraries(laam_ros_support PUBLIC laam_core ${catkin_LIBRARIES})
+target_link_libraries(laam_ros_support PUBLIC laam_core laam_abb ${catkin_LIBRARIES})
 add_dependencies(laam_ros_support ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg
   ${catkin_EXPORTED_TARGETS})

@@ -1,5 +1,7 @@
 #include "ros_support/msg_conversions.hpp"
 
+#include <algorithm>
+
 namespace laam_correction {
 
 geometry_msgs::Point toPointMsg(const laam::Point3& p) {
@@ -175,6 +177,61 @@ laam::PlannerParams toPlannerParams(const CorrectionPlannerConfig& c) {
   p.track_stride = c.track_stride;
   p.alternate_hatch = c.alternate_hatch;
   return p;
+}
+
+RobotState toRobotStateMsg(const laam::RobotStatus& s) {
+  RobotState m;
+  m.controller_state = s.controller_state;
+  m.operation_mode = s.operation_mode;
+  m.execution_state = s.execution_state;
+  m.program = s.program;
+  m.laser_on = s.laser_on;
+  m.scan_trigger = s.scan_trigger;
+  m.egm_ok = s.egm_ok;
+  m.rws_ok = s.rws_ok;
+  m.last_event = s.last_event;
+  return m;
+}
+
+sensor_msgs::JointState toJointStateMsg(const laam::EgmState& s, const std::vector<std::string>& names,
+                                        const ros::Time& stamp) {
+  sensor_msgs::JointState js;
+  js.header.stamp = stamp;
+  const std::size_t n = std::min(names.size(), s.joints.size() + s.external_joints.size());
+  js.name.assign(names.begin(), names.begin() + n);
+  for (std::size_t i = 0; i < n; ++i)
+    js.position.push_back(i < s.joints.size() ? s.joints[i] : s.external_joints[i - s.joints.size()]);
+  return js;
+}
+
+ExecuteProgramResult toExecuteResult(const laam::ProgramJob& job, const laam::ProgramOutcome& outcome) {
+  ExecuteProgramResult result;
+  result.success = outcome.finished && outcome.laser_off && !outcome.error;
+  result.message = outcome.text;
+  result.program = job.modules.front().name;
+  result.laser_off_confirmed = outcome.laser_off;
+  result.duration = outcome.duration;
+  for (const auto& m : job.modules) {  // what the controller ran, for the build record
+    result.module_names.push_back(m.name);
+    result.module_texts.push_back(m.text);
+  }
+  return result;
+}
+
+ExecuteProgramResult toDroppedResult(const laam::ProgramJob& job, const std::string& message, bool laser_off) {
+  ExecuteProgramResult result;
+  result.message = message;
+  result.program = job.modules.empty() ? std::string() : job.modules.front().name;
+  result.laser_off_confirmed = laser_off;
+  return result;
+}
+
+ExecuteProgramFeedback toExecuteFeedback(const std::string& state, const std::string& program, double elapsed) {
+  ExecuteProgramFeedback fb;
+  fb.state = state;
+  fb.program = program;
+  fb.elapsed = elapsed;
+  return fb;
 }
 
 }  // namespace laam_correction

@@ -1,6 +1,6 @@
 // The nodelets' one translation between laam_correction messages and the core's types: tool
-// paths, correction plans <-> DefectReport, height maps, the BuildPart goal and feedback, and
-// the planner's live parameters.
+// paths, correction plans <-> DefectReport, height maps, the BuildPart goal and feedback, the
+// planner's live parameters, and the bridge's robot state, joint states and program results.
 // Both directions live here so that a field added to a message is added in one place.
 #pragma once
 
@@ -8,12 +8,17 @@
 #include <laam_correction/BuildPartAction.h>
 #include <laam_correction/CorrectionPlannerConfig.h>
 #include <laam_correction/DefectReport.h>
+#include <laam_correction/ExecuteProgramAction.h>
 #include <laam_correction/HeightMap.h>
+#include <laam_correction/RobotState.h>
 #include <laam_correction/ToolPath.h>
 #include <ros/time.h>
+#include <sensor_msgs/JointState.h>
 
 #include <string>
+#include <vector>
 
+#include "laam_correction/abb/program_runner.hpp"
 #include "laam_correction/cell/build_goal.hpp"
 #include "laam_correction/cell/build_progress.hpp"
 #include "laam_correction/planner/correction_planner.hpp"
@@ -52,5 +57,18 @@ BuildPartFeedback toFeedbackMsg(const laam::BuildFeedback& f);
 
 /// The planner's dynamic_reconfigure parameters as the core's PlannerParams.
 laam::PlannerParams toPlannerParams(const CorrectionPlannerConfig& c);
+
+// The RapidBridge: laam::ProgramRunner reports -> messages.
+/// The runner's status as a RobotState (header left to the caller).
+RobotState toRobotStateMsg(const laam::RobotStatus& s);
+/// EGM joints (robot axes, then external axes; rad) under `names`, as many as both have.
+sensor_msgs::JointState toJointStateMsg(const laam::EgmState& s, const std::vector<std::string>& names,
+                                        const ros::Time& stamp);
+/// The ~execute result of a job the runner took up; success = finished, laser off, no error.
+ExecuteProgramResult toExecuteResult(const laam::ProgramJob& job, const laam::ProgramOutcome& outcome);
+/// The ~execute result of a job that ended before it started (refused or dropped): not a success.
+ExecuteProgramResult toDroppedResult(const laam::ProgramJob& job, const std::string& message, bool laser_off);
+/// ~execute feedback: the runner's state ("uploading" | "running" | "stopping"), program, elapsed s.
+ExecuteProgramFeedback toExecuteFeedback(const std::string& state, const std::string& program, double elapsed);
 
 }  // namespace laam_correction
