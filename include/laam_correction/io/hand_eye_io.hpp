@@ -32,7 +32,7 @@ std::string formatHandEyeYaml(const HandEyeCalibrationResult& result, std::size_
                               double sphere_radius);
 
 /// Writes formatHandEyeYaml(...) to path; throws IoError("cannot write <path>") on failure.
-void writeHandEyeYaml(const std::string& path, const HandEyeCalibrationResult& result,
-                      std::size_t profiles_offered, double sphere_radius);
+void writeHandEyeYaml(const std::string& path, const HandEyeCalibrationResult& result, std::size_t profiles_offered,
+                      double sphere_radius);
 
 }  // namespace laam

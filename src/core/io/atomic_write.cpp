@@ -14,8 +14,7 @@ namespace {
 // any failure the temporaries are removed. A file that cannot be opened is "cannot write <path>";
 // one that fails while being written is write_failed + path (the single- and the many-file
 // versions have always worded that case differently).
-void writeAtomically(const std::vector<std::pair<std::string, std::string>>& files,
-                     const std::string& write_failed) {
+void writeAtomically(const std::vector<std::pair<std::string, std::string>>& files, const std::string& write_failed) {
   std::vector<std::string> tmps;
   auto cleanup = [&] {
     for (const auto& t : tmps) std::remove(t.c_str());

@@ -16,8 +16,8 @@ Pose readHandEyeYaml(const std::string& path) {
   const YAML::Node he = YAML::LoadFile(path)["hand_eye"];
   if (!he) throw std::runtime_error(path + ": no 'hand_eye' key");
   const auto t = he["translation"], r = he["rotation"];
-  return makePose(Eigen::Vector3d(t["x"].as<double>(), t["y"].as<double>(), t["z"].as<double>()),
-                  r["x"].as<double>(), r["y"].as<double>(), r["z"].as<double>(), r["w"].as<double>());
+  return makePose(Eigen::Vector3d(t["x"].as<double>(), t["y"].as<double>(), t["z"].as<double>()), r["x"].as<double>(),
+                  r["y"].as<double>(), r["z"].as<double>(), r["w"].as<double>());
 }
 
 SphereProfileSet readSphereProfiles(const std::string& path, double radius_override) {
@@ -37,8 +37,7 @@ SphereProfileSet readSphereProfiles(const std::string& path, double radius_overr
   return set;
 }
 
-std::string formatHandEyeYaml(const HandEyeCalibrationResult& r, std::size_t profiles_offered,
-                              double sphere_radius) {
+std::string formatHandEyeYaml(const HandEyeCalibrationResult& r, std::size_t profiles_offered, double sphere_radius) {
   const Eigen::Quaterniond q(r.T_E_S.linear());
   const Eigen::Vector3d t = r.T_E_S.translation();
   std::ostringstream out;
@@ -59,8 +58,8 @@ std::string formatHandEyeYaml(const HandEyeCalibrationResult& r, std::size_t pro
   return out.str();
 }
 
-void writeHandEyeYaml(const std::string& path, const HandEyeCalibrationResult& result,
-                      std::size_t profiles_offered, double sphere_radius) {
+void writeHandEyeYaml(const std::string& path, const HandEyeCalibrationResult& result, std::size_t profiles_offered,
+                      double sphere_radius) {
   std::ofstream out(path);
   out << formatHandEyeYaml(result, profiles_offered, sphere_radius);
   if (!out) throw IoError("cannot write " + path);

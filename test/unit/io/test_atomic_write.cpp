@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <string>
 
 #include "laam_correction/io/atomic_write.hpp"
@@ -48,13 +48,18 @@ TEST(AtomicWrite, OneFileReplacesTheOldOne) {
 
 TEST(AtomicWrite, ErrorTextsNameThePath) {
   const std::string d = freshDir("errors");
-  EXPECT_EQ(errorOf([&] { writeFileAtomically(d + "/missing/x.json", "{}"); }), "cannot write " + d + "/missing/x.json");
-  EXPECT_EQ(errorOf([&] { writeFilesAtomically({{d + "/a.txt", "1"}, {d + "/missing/b.txt", "2"}}); }),
+  EXPECT_EQ(errorOf([&] { writeFileAtomically(d + "/missing/x.json", "{}"); }),
+            "cannot write " + d + "/missing/x.json");
+  EXPECT_EQ(errorOf([&] {
+              writeFilesAtomically({{d + "/a.txt", "1"}, {d + "/missing/b.txt", "2"}});
+            }),
             "cannot write " + d + "/missing/b.txt");
   // A directory in the way: written, but cannot be renamed into place.
   fs::create_directories(d + "/dir");
   EXPECT_EQ(errorOf([&] { writeFileAtomically(d + "/dir", "x"); }), "cannot move the finished file to " + d + "/dir");
-  EXPECT_EQ(errorOf([&] { writeFilesAtomically({{d + "/b.txt", "1"}, {d + "/dir", "2"}}); }),
+  EXPECT_EQ(errorOf([&] {
+              writeFilesAtomically({{d + "/b.txt", "1"}, {d + "/dir", "2"}});
+            }),
             "cannot move the finished file to " + d + "/dir");
   EXPECT_FALSE(fs::exists(d + "/a.txt"));
   EXPECT_TRUE(fs::is_directory(d + "/dir"));
