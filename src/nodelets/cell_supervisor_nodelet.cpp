@@ -17,7 +17,6 @@
 #include <std_srvs/Trigger.h>
 
 #include <atomic>
-#include <ctime>
 #include <memory>
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
@@ -32,17 +31,6 @@
 #include "ros_support/msg_conversions.hpp"
 
 namespace laam_correction {
-
-namespace {
-
-std::string timestampNow() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&t));
-  return buf;
-}
-
-}  // namespace
 
 class CellSupervisorNodelet : public nodelet::Nodelet {
  public:
@@ -153,7 +141,7 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     const double h = b.spec.layer_height, total = b.spec.total_height;
     std::unique_ptr<laam::BuildRecord> record;
     try {
-      record = std::make_unique<laam::BuildRecord>(output_root_, b.info, timestampNow());
+      record = std::make_unique<laam::BuildRecord>(output_root_, b.info, laam::buildFolderTimestamp());
       // The build's own copy of the part, in metres: what the planner slices.
       laam::writeStl(record->dir() + "/part.stl", b.soup, laam::StlFormat::Binary);
     } catch (const std::exception& e) {
@@ -217,12 +205,9 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
       outcome = progress.partialOutcome(outcome, cancelled);
     }
     const auto ve = clients_->volumeError(b.part.get(), h, total);
-    result.final_height = outcome.final_height;
-    result.height_error = total - outcome.final_height;
-    result.volume_error = ve.value_or(0.0);
-    result.correction_layers = outcome.correction_layers;
-    result.success = failure.empty() && !cancelled;
-    result.message = laam::buildResultMessage(cancelled, failure, outcome.final_height);
+    result = toBuildResultMsg(outcome, total, ve, failure.empty() && !cancelled,
+                              laam::buildResultMessage(cancelled, failure, outcome.final_height));
+    result.output_dir = record->dir();
     try {
       record->writeSummary(result.success, result.message, outcome, total, ve, b.section);
     } catch (const std::exception& e) {

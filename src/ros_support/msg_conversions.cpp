@@ -153,6 +153,18 @@ BuildPartFeedback toFeedbackMsg(const laam::BuildFeedback& f) {
   return m;
 }
 
+BuildPartResult toBuildResultMsg(const laam::BuildOutcome& outcome, double total_height,
+                                 std::optional<double> volume_error, bool success, const std::string& message) {
+  BuildPartResult r;
+  r.final_height = outcome.final_height;
+  r.height_error = total_height - outcome.final_height;
+  r.volume_error = volume_error.value_or(0.0);
+  r.correction_layers = outcome.correction_layers;
+  r.success = success;
+  r.message = message;
+  return r;
+}
+
 laam::PlannerParams toPlannerParams(const CorrectionPlannerConfig& c) {
   laam::PlannerParams p;
   p.filter.voxel_size = c.voxel_size;

@@ -15,6 +15,7 @@
 #include <ros/time.h>
 #include <sensor_msgs/JointState.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,9 @@ laam::HeightGrid fromHeightMapMsg(const HeightMap& msg);
 laam::BuildGoal fromGoalMsg(const BuildPartGoal& goal);
 /// The build's progress as BuildPart feedback.
 BuildPartFeedback toFeedbackMsg(const laam::BuildFeedback& f);
+/// The BuildPart result of a build that ran: heights (m), volume error (m³, 0 when not measured).
+BuildPartResult toBuildResultMsg(const laam::BuildOutcome& outcome, double total_height,
+                                 std::optional<double> volume_error, bool success, const std::string& message);
 
 /// The planner's dynamic_reconfigure parameters as the core's PlannerParams.
 laam::PlannerParams toPlannerParams(const CorrectionPlannerConfig& c);

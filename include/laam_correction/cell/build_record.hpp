@@ -34,6 +34,9 @@ nlohmann::json cycleToJson(const CycleRecord& rec, double nominal_top, std::opti
 /// cycle_NN/plan.json: the planner's decision on one scan and its tool path (m, m/s, s).
 nlohmann::json planRecordJson(const CorrectionPlan& plan, int cycle, double nominal_height);
 
+/// Local time as "YYYYMMDD-HHMMSS", the stamp a build folder's name starts with.
+std::string buildFolderTimestamp();
+
 /// The build folder, written file by file as the build goes.
 class BuildRecord {
  public:

@@ -9,11 +9,19 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <stdexcept>
 
 #include "laam_correction/io/plan_json.hpp"
 
 namespace laam {
+
+std::string buildFolderTimestamp() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&t));
+  return buf;
+}
 namespace {
 
 void makeDirs(const std::string& path) {

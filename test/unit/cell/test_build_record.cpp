@@ -3,6 +3,7 @@
 #include <pcl/io/pcd_io.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -96,6 +97,17 @@ TEST(BuildRecord, WritesEveryCycleAsItHappensAndASummary) {
   // A second build started in the same second gets its own folder.
   laam::BuildRecord again(root, info, "20261213-010203");
   EXPECT_NE(again.dir(), rec.dir());
+}
+
+TEST(BuildRecord, FolderTimestampIsDateDashTime) {
+  const std::string t = laam::buildFolderTimestamp();
+  ASSERT_EQ(t.size(), 15u);  // YYYYMMDD-HHMMSS
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (i == 8)
+      EXPECT_EQ(t[i], '-');
+    else
+      EXPECT_TRUE(std::isdigit(static_cast<unsigned char>(t[i]))) << t;
+  }
 }
 
 TEST(BuildRecord, RefusesWhatItCannotWrite) {

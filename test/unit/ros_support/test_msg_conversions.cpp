@@ -256,3 +256,18 @@ TEST(MsgConversions, BuildGoalAndFeedback) {
   EXPECT_DOUBLE_EQ(m.volume_error, 2e-7);
   EXPECT_DOUBLE_EQ(m.progress, 0.4);
 }
+
+TEST(MsgConversions, BuildResult) {
+  laam::BuildOutcome o;
+  o.final_height = 0.0159;
+  o.correction_layers = 7;
+  const auto m = laam_correction::toBuildResultMsg(o, 0.016, 3e-7, true, "built to 15.9 mm");
+  EXPECT_TRUE(m.success);
+  EXPECT_EQ(m.message, "built to 15.9 mm");
+  EXPECT_DOUBLE_EQ(m.final_height, 0.0159);
+  EXPECT_NEAR(m.height_error, 0.0001, 1e-12);
+  EXPECT_DOUBLE_EQ(m.volume_error, 3e-7);
+  EXPECT_EQ(m.correction_layers, 7);
+  // Not measured (no twin on a real cell): 0, as the action's result always said.
+  EXPECT_DOUBLE_EQ(laam_correction::toBuildResultMsg(o, 0.016, std::nullopt, false, "x").volume_error, 0.0);
+}
