@@ -12,11 +12,30 @@ if ! "$ROOT/scripts/setup.sh"; then
 fi
 cd "$ROOT/laam_ws"
 rm -rf build/test_results
-echo "test: building and running tests"
-if ! catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
-    run_tests -j"$(nproc)" > "$ROOT/laam_ws/test.log" 2>&1; then
+CMAKE_ARGS=(-DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3)
+: > "$ROOT/laam_ws/test.log"
+echo "test: building the package and its tests"
+# Build first, run second, so a build failure is told apart from a test failure. GCC 12 has
+# been seen to die with an "internal compiler error: Segmentation fault" on a loaded CI machine
+# in a file that compiles cleanly on a re-run; one retry on one job tells such a crash from a
+# real error (a real error fails the same way twice).
+build() { catkin_make "${CMAKE_ARGS[@]}" all tests -j"$1" >> "$ROOT/laam_ws/test.log" 2>&1; }
+if ! build "$(nproc)"; then
+  if grep -qE "internal compiler error|Killed signal terminated program" "$ROOT/laam_ws/test.log"; then
+    echo "test: the compiler crashed (internal compiler error); building again on one job" >&2
+    echo "test: ---- retry after an internal compiler error ----" >> "$ROOT/laam_ws/test.log"
+    build 1 || { tail -40 "$ROOT/laam_ws/test.log"; echo "test: the build failed twice (log: laam_ws/test.log)" >&2; echo "0 passed, 1 failed"; exit 1; }
+  else
+    tail -40 "$ROOT/laam_ws/test.log"
+    echo "test: the build failed (log: laam_ws/test.log)" >&2
+    echo "0 passed, 1 failed"
+    exit 1
+  fi
+fi
+echo "test: running the tests"
+if ! catkin_make "${CMAKE_ARGS[@]}" run_tests -j"$(nproc)" >> "$ROOT/laam_ws/test.log" 2>&1; then
   tail -40 "$ROOT/laam_ws/test.log"
-  echo "test: building or running the tests failed (log: laam_ws/test.log)" >&2
+  echo "test: running the tests failed (log: laam_ws/test.log)" >&2
   echo "0 passed, 1 failed"
   exit 1
 fi
