@@ -5,7 +5,9 @@
 #include <random>
 
 #include "laam_correction/geometry/concave_hull.hpp"
+#include "laam_correction/geometry/dbscan.hpp"
 #include "laam_correction/planner/correction_planner.hpp"
+#include "laam_correction/planner/reference_slice.hpp"
 #include "laam_correction/twin/synthetic_surface.hpp"
 
 using namespace laam;
@@ -34,6 +36,53 @@ void BM_FilterScan200k(benchmark::State& state) {
 }
 BENCHMARK(BM_FilterScan200k)->Unit(benchmark::kMillisecond);
 
+// The reference, measured in the same run: the same three steps with PCL's VoxelGrid and
+// StatisticalOutlierRemoval (KD-tree), as the planner did before the hand-written filters.
+void BM_FilterScan200kPcl(benchmark::State& state) {
+  const PlannerParams p;
+  for (auto _ : state) {
+    Cloud::Ptr down = voxelDownsamplePcl(*removeNonFinite(*scan200k()), p.filter.voxel_size);
+    benchmark::DoNotOptimize(removeOutliersPcl(*down, p.filter.outlier_mean_k, p.filter.outlier_stddev));
+  }
+}
+BENCHMARK(BM_FilterScan200kPcl)->Unit(benchmark::kMillisecond);
+
+// The stages on their own, each beside PCL's.
+void BM_VoxelGrid200k(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(voxelDownsample(*scan200k(), 0.0003));
+}
+BENCHMARK(BM_VoxelGrid200k)->Unit(benchmark::kMillisecond);
+
+void BM_VoxelGrid200kPcl(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(voxelDownsamplePcl(*scan200k(), 0.0003));
+}
+BENCHMARK(BM_VoxelGrid200kPcl)->Unit(benchmark::kMillisecond);
+
+void BM_OutlierRemovalVoxels(benchmark::State& state) {
+  const Cloud::Ptr down = voxelDownsample(*scan200k(), 0.0003);
+  for (auto _ : state) benchmark::DoNotOptimize(removeOutliers(*down, 20, 2.0));
+  state.counters["points"] = down->size();
+}
+BENCHMARK(BM_OutlierRemovalVoxels)->Unit(benchmark::kMillisecond);
+
+void BM_OutlierRemovalVoxelsPcl(benchmark::State& state) {
+  const Cloud::Ptr down = voxelDownsample(*scan200k(), 0.0003);
+  for (auto _ : state) benchmark::DoNotOptimize(removeOutliersPcl(*down, 20, 2.0));
+}
+BENCHMARK(BM_OutlierRemovalVoxelsPcl)->Unit(benchmark::kMillisecond);
+
+// DBSCAN of the first correction layer's points above the plane (11,458 points).
+void BM_DbscanFirstLayer(benchmark::State& state) {
+  const PlannerParams p;
+  Cloud::Ptr filtered = filterCloud(*scan200k(), p.filter);
+  double zmin = 1e9;
+  for (const auto& q : filtered->points) zmin = std::min(zmin, double(q.z));
+  const std::vector<Point2> above = sliceAbove(*filtered, zmin + p.layer_height);
+  for (auto _ : state) benchmark::DoNotOptimize(dbscan(above, p.dbscan));
+  state.counters["points"] = above.size();
+}
+BENCHMARK(BM_DbscanFirstLayer)->Unit(benchmark::kMillisecond);
+
 // One correction layer: slicing, DBSCAN, hulls (with dents), region, zigzag segmentation.
 void BM_CorrectionLayer(benchmark::State& state) {
   const PlannerParams p;
@@ -48,17 +97,20 @@ BENCHMARK(BM_CorrectionLayer)->Unit(benchmark::kMillisecond);
 void BM_FullPlan200k(benchmark::State& state) {
   const PlannerParams p;
   std::size_t layers = 0;
-  double layer_seconds = 0.0;  // planner's own wall time for steps 2-8, summed
+  double layer_seconds = 0.0;   // planner's own wall time for steps 2-8, summed
+  double filter_seconds = 0.0;  // and for step 1
   int runs = 0;
   for (auto _ : state) {
     CorrectionPlan plan = planCorrection(*scan200k(), kSection, p);
     layers = plan.layers.size();
     layer_seconds += plan.times.total - plan.times.filter;
+    filter_seconds += plan.times.filter;
     ++runs;
     benchmark::DoNotOptimize(plan);
   }
   state.counters["layers"] = layers;
   state.counters["ms_per_layer"] = layers ? 1e3 * layer_seconds / (runs * layers) : 0.0;
+  state.counters["ms_filter"] = 1e3 * filter_seconds / std::max(1, runs);
 }
 BENCHMARK(BM_FullPlan200k)->Unit(benchmark::kMillisecond);
 

@@ -1,6 +1,8 @@
 // Step 1 of the pipeline (paper Sec. 3): voxel-grid down-sampling by centroid and removal
 // of isolated noise points. Non-finite points (NaN, +-inf: REP-117 "no return") are dropped
-// and counted before anything else touches the cloud.
+// and counted before anything else touches the cloud. The two filters are hand-written (hashed
+// voxel grid, grid k-nearest neighbours) with PCL's semantics and ~10x PCL's speed; PCL's own
+// filters stay as the reference (docs/benchmarks.md says why).
 #pragma once
 
 #include <pcl/point_cloud.h>
@@ -32,11 +34,23 @@ struct FilterStats {
 /// Drops non-finite points. Never returns a cloud containing NaN or inf.
 Cloud::Ptr removeNonFinite(const Cloud& input, std::size_t* dropped = nullptr);
 
-/// Centroid voxel grid (pcl::VoxelGrid). Requires voxel_size > 0.
-Cloud::Ptr voxelDownsample(const Cloud& input, double voxel_size);
+/// Centroid voxel grid with pcl::VoxelGrid's voxel assignment and output order, hashed in one
+/// streaming pass (docs/algorithms.md, "Filter"); non-finite points are skipped and counted.
+/// Requires voxel_size > 0; throws std::invalid_argument for a point more than 2^20 voxels from
+/// the origin (315 m at 0.3 mm), where PCL would print a warning and return the input unfiltered.
+Cloud::Ptr voxelDownsample(const Cloud& input, double voxel_size, std::size_t* non_finite = nullptr);
 
-/// pcl::StatisticalOutlierRemoval; returns the input unchanged when it has too few points.
+/// Statistical outlier removal with pcl::StatisticalOutlierRemoval's rule (mean distance to the
+/// mean_k nearest neighbours above mean + stddev * sd of all is an outlier), exact k-nearest
+/// neighbours from a grid of xy columns instead of a KD-tree. Returns the input unchanged when it
+/// has mean_k points or fewer; needs finite points.
 Cloud::Ptr removeOutliers(const Cloud& input, int mean_k, double stddev, std::size_t* removed = nullptr);
+
+/// The reference: pcl::VoxelGrid (benchmarks and tests compare voxelDownsample with it).
+Cloud::Ptr voxelDownsamplePcl(const Cloud& input, double voxel_size);
+
+/// The reference: pcl::StatisticalOutlierRemoval (KD-tree), same contract as removeOutliers.
+Cloud::Ptr removeOutliersPcl(const Cloud& input, int mean_k, double stddev, std::size_t* removed = nullptr);
 
 /// The whole step: non-finite removal, voxel grid, outlier removal.
 Cloud::Ptr filterCloud(const Cloud& input, const FilterParams& params, FilterStats* stats = nullptr);

@@ -1,4 +1,5 @@
-// Step 3: DBSCAN (Ester et al. 1996) on the projected points, with a KD-tree (nanoflann).
+// Step 3: DBSCAN (Ester et al. 1996) on the projected points, with a grid of eps cells (a
+// nanoflann KD-tree for clouds too spread out for a dense grid).
 // Textbook semantics: a core point has at least min_pts points (itself included) within eps;
 // border points are within eps of a core point but not core; all others are noise.
 // Labels are deterministic: clusters are numbered 0, 1, ... in the order of their first core

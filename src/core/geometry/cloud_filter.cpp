@@ -3,23 +3,268 @@
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace laam {
+namespace {
+
+bool finite(const pcl::PointXYZ& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+
+// 21 bits per axis: a 64-bit key holds (z, y, x) so that sorting keys gives PCL's output order
+// (its leaf index is x + y * nx + z * nx * ny).
+constexpr int kAxisBits = 21;
+constexpr std::int64_t kAxisCells = std::int64_t(1) << kAxisBits;
+
+struct Voxel {
+  std::uint64_t key;
+  double x, y, z;
+  std::uint32_t n;
+};
+
+// Open addressing over voxel indices; grows at half load. Keys are unique per voxel.
+class VoxelTable {
+ public:
+  explicit VoxelTable(std::size_t expected) { rehash(std::max<std::size_t>(1024, 2 * expected)); }
+
+  Voxel& at(std::uint64_t key) {
+    std::size_t s = slot(key);
+    while (true) {
+      const std::uint32_t v = slots_[s];
+      if (v == kEmpty) break;
+      if (voxels_[v].key == key) return voxels_[v];
+      s = (s + 1) & mask_;
+    }
+    slots_[s] = static_cast<std::uint32_t>(voxels_.size());
+    voxels_.push_back({key, 0.0, 0.0, 0.0, 0});
+    if (2 * voxels_.size() > slots_.size()) rehash(2 * slots_.size());
+    return voxels_.back();
+  }
+  std::vector<Voxel>& voxels() { return voxels_; }
+
+ private:
+  static constexpr std::uint32_t kEmpty = std::numeric_limits<std::uint32_t>::max();
+  std::size_t slot(std::uint64_t key) const {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & mask_;  // Fibonacci hashing
+  }
+  void rehash(std::size_t size) {
+    std::size_t pow2 = 1;
+    while (pow2 < size) pow2 <<= 1;
+    slots_.assign(pow2, kEmpty);
+    mask_ = pow2 - 1;
+    for (std::uint32_t i = 0; i < voxels_.size(); ++i) {
+      std::size_t s = slot(voxels_[i].key);
+      while (slots_[s] != kEmpty) s = (s + 1) & mask_;
+      slots_[s] = i;
+    }
+  }
+  std::vector<std::uint32_t> slots_;
+  std::vector<Voxel> voxels_;
+  std::size_t mask_ = 0;
+};
+
+// A 2-D grid of xy columns over a cloud (CSR: the points of column c are order[start[c] ..
+// start[c + 1])), for exact k-nearest-neighbour queries by growing squares of columns.
+struct ColumnGrid {
+  double x0 = 0, y0 = 0, cell = 1;
+  long nx = 0, ny = 0;
+  std::vector<std::uint32_t> start, order;
+  std::vector<double> px, py, pz;  // points in column order, contiguous for the distance loop
+};
+
+// False when the cloud is too spread out for a dense grid (e.g. one stray point far away).
+bool buildColumns(const Cloud& in, int k, ColumnGrid& g) {
+  const std::size_t n = in.size();
+  double xlo = in[0].x, xhi = xlo, ylo = in[0].y, yhi = ylo;
+  for (const auto& p : in.points) {
+    xlo = std::min(xlo, double(p.x));
+    xhi = std::max(xhi, double(p.x));
+    ylo = std::min(ylo, double(p.y));
+    yhi = std::max(yhi, double(p.y));
+  }
+  // About k / 8 points per column on an evenly sampled surface: a 5 x 5 square holds ~3k.
+  const double area = std::max((xhi - xlo) * (yhi - ylo), 1e-300);
+  g.cell = std::sqrt(area * std::max(1, k) / (8.0 * n));
+  if (!(g.cell > 0) || !std::isfinite(g.cell)) g.cell = std::max({xhi - xlo, yhi - ylo, 1e-9});
+  g.x0 = xlo;
+  g.y0 = ylo;
+  g.nx = static_cast<long>((xhi - xlo) / g.cell) + 1;
+  g.ny = static_cast<long>((yhi - ylo) / g.cell) + 1;
+  if (double(g.nx) * double(g.ny) > 4.0 * n + 4096) return false;
+  std::vector<std::uint32_t> col(n);
+  g.start.assign(g.nx * g.ny + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const long cx = std::min(g.nx - 1, static_cast<long>((in[i].x - xlo) / g.cell));
+    const long cy = std::min(g.ny - 1, static_cast<long>((in[i].y - ylo) / g.cell));
+    col[i] = static_cast<std::uint32_t>(cy * g.nx + cx);
+    ++g.start[col[i] + 1];
+  }
+  for (std::size_t c = 1; c < g.start.size(); ++c) g.start[c] += g.start[c - 1];
+  std::vector<std::uint32_t> fill(g.start.begin(), g.start.end() - 1);
+  g.order.resize(n);
+  for (std::size_t i = 0; i < n; ++i) g.order[fill[col[i]]++] = static_cast<std::uint32_t>(i);
+  g.px.resize(n);
+  g.py.resize(n);
+  g.pz.resize(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const auto& p = in[g.order[j]];
+    g.px[j] = p.x;
+    g.py[j] = p.y;
+    g.pz[j] = p.z;
+  }
+  return true;
+}
+
+// Mean distance from point q to its k nearest neighbours (q itself excluded), exact: the square
+// of columns grows until the k-th distance is within the square's inner margin.
+double meanKnnDistance(const ColumnGrid& g, const pcl::PointXYZ& q, int k, std::vector<double>& d2) {
+  const double qx = q.x, qy = q.y, qz = q.z;
+  const long cx = std::min(g.nx - 1, static_cast<long>((qx - g.x0) / g.cell));
+  const long cy = std::min(g.ny - 1, static_cast<long>((qy - g.y0) / g.cell));
+  const std::size_t want = static_cast<std::size_t>(k) + 1;  // the query point itself is found too
+  auto add = [&](long y, long xa, long xb) {                 // columns xa..xb of row y
+    if (xa > xb) return;
+    const std::uint32_t b = g.start[y * g.nx + xa], e = g.start[y * g.nx + xb + 1];
+    for (std::uint32_t j = b; j < e; ++j) {
+      const double dx = g.px[j] - qx, dy = g.py[j] - qy, dz = g.pz[j] - qz;
+      d2.push_back(dx * dx + dy * dy + dz * dz);
+    }
+  };
+  d2.clear();
+  long px0 = cx, px1 = cx - 1, py0 = cy, py1 = cy - 1;  // the square already searched (none)
+  for (long r = 1;; ++r) {
+    const long x0 = std::max(0L, cx - r), x1 = std::min(g.nx - 1, cx + r);
+    const long y0 = std::max(0L, cy - r), y1 = std::min(g.ny - 1, cy + r);
+    for (long y = y0; y <= y1; ++y) {  // only the ring around the previous square
+      if (y < py0 || y > py1) {
+        add(y, x0, x1);
+      } else {
+        add(y, x0, px0 - 1);
+        add(y, px1 + 1, x1);
+      }
+    }
+    px0 = x0;
+    px1 = x1;
+    py0 = y0;
+    py1 = y1;
+    const bool whole = x0 == 0 && y0 == 0 && x1 == g.nx - 1 && y1 == g.ny - 1;
+    if (d2.size() < want && !whole) continue;
+    const std::size_t m = std::min(want, d2.size());
+    std::nth_element(d2.begin(), d2.begin() + (m - 1), d2.end());
+    // Any point outside the square is farther from q than the square's inner margin; a side
+    // on the grid's edge has no point beyond it.
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    const double bound =
+        std::min({x0 == 0 ? kInf : qx - (g.x0 + x0 * g.cell), x1 == g.nx - 1 ? kInf : (g.x0 + (x1 + 1) * g.cell) - qx,
+                  y0 == 0 ? kInf : qy - (g.y0 + y0 * g.cell), y1 == g.ny - 1 ? kInf : (g.y0 + (y1 + 1) * g.cell) - qy});
+    if (d2[m - 1] > bound * bound) continue;
+    double sum = 0.0, smallest = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < m; ++i) {
+      sum += std::sqrt(d2[i]);
+      smallest = std::min(smallest, d2[i]);
+    }
+    return (sum - std::sqrt(smallest)) / k;  // PCL drops the first (nearest) hit: the query
+  }
+}
+
+}  // namespace
 
 Cloud::Ptr removeNonFinite(const Cloud& input, std::size_t* dropped) {
   Cloud::Ptr out(new Cloud);
   out->reserve(input.size());
   for (const auto& p : input.points)
-    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) out->push_back(p);
+    if (finite(p)) out->push_back(p);
   out->is_dense = true;
   out->header = input.header;
   if (dropped) *dropped = input.size() - out->size();
   return out;
 }
 
-Cloud::Ptr voxelDownsample(const Cloud& input, double voxel_size) {
+Cloud::Ptr voxelDownsample(const Cloud& input, double voxel_size, std::size_t* non_finite) {
+  if (!(voxel_size > 0.0) || !std::isfinite(voxel_size)) throw std::invalid_argument("voxel size must be > 0 m");
+  Cloud::Ptr out(new Cloud);
+  out->header = input.header;
+  // PCL's leaf index arithmetic, in float, so that every point falls into the same voxel. Keys are
+  // offset by half the key range (order-preserving), so one pass needs no bounding box first.
+  const float inv = 1.0f / static_cast<float>(voxel_size);
+  constexpr float kHalf = static_cast<float>(kAxisCells / 2);
+  std::size_t bad = 0;
+  VoxelTable table(std::min<std::size_t>(input.size(), 1u << 16));
+  std::uint64_t last_key = ~std::uint64_t(0);
+  Voxel* last = nullptr;  // consecutive scan points mostly share a voxel
+  for (const auto& p : input.points) {
+    if (!finite(p)) {
+      ++bad;
+      continue;
+    }
+    const float fx = std::floor(p.x * inv), fy = std::floor(p.y * inv), fz = std::floor(p.z * inv);
+    if (!(std::abs(fx) < kHalf && std::abs(fy) < kHalf && std::abs(fz) < kHalf))
+      throw std::invalid_argument("a point lies more than " + std::to_string(kAxisCells / 2) + " voxels of " +
+                                  std::to_string(voxel_size) + " m from the origin (wrong unit or frame?)");
+    const std::uint64_t key = (std::uint64_t(std::int64_t(fz) + kAxisCells / 2) << (2 * kAxisBits)) |
+                              (std::uint64_t(std::int64_t(fy) + kAxisCells / 2) << kAxisBits) |
+                              std::uint64_t(std::int64_t(fx) + kAxisCells / 2);
+    if (key != last_key) {
+      last = &table.at(key);
+      last_key = key;
+    }
+    last->x += p.x;
+    last->y += p.y;
+    last->z += p.z;
+    ++last->n;
+  }
+  if (non_finite) *non_finite = bad;
+  // Sorting the voxels (not the points) gives PCL's output order, so DBSCAN numbers clusters alike.
+  std::vector<Voxel>& vox = table.voxels();
+  std::sort(vox.begin(), vox.end(), [](const Voxel& a, const Voxel& b) { return a.key < b.key; });
+  out->resize(vox.size());
+  for (std::size_t i = 0; i < vox.size(); ++i)
+    (*out)[i] = pcl::PointXYZ(static_cast<float>(vox[i].x / vox[i].n), static_cast<float>(vox[i].y / vox[i].n),
+                              static_cast<float>(vox[i].z / vox[i].n));
+  out->width = out->size();
+  out->height = 1;
+  out->is_dense = true;
+  return out;
+}
+
+Cloud::Ptr removeOutliers(const Cloud& input, int mean_k, double stddev, std::size_t* removed) {
+  if (mean_k <= 0 || static_cast<int>(input.size()) <= mean_k) {
+    if (removed) *removed = 0;
+    return Cloud::Ptr(new Cloud(input));
+  }
+  for (const auto& p : input.points)
+    if (!finite(p)) throw std::invalid_argument("outlier removal needs finite points (remove NaN/inf first)");
+  ColumnGrid grid;
+  if (!buildColumns(input, mean_k, grid)) return removeOutliersPcl(input, mean_k, stddev, removed);
+  const std::size_t n = input.size();
+  std::vector<double> dist(n), d2;
+  d2.reserve(16 * static_cast<std::size_t>(mean_k));
+  double sum = 0.0, sq_sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    dist[i] = meanKnnDistance(grid, input[i], mean_k, d2);
+    sum += dist[i];
+    sq_sum += dist[i] * dist[i];
+  }
+  // PCL's estimate: sample standard deviation of the mean distances; keep d <= mean + k * sd.
+  const double mean = sum / n;
+  const double sd = std::sqrt(std::max(0.0, (sq_sum - sum * sum / n) / (n - 1.0)));
+  const double threshold = mean + stddev * sd;
+  Cloud::Ptr out(new Cloud);
+  out->header = input.header;
+  out->reserve(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (dist[i] <= threshold) out->push_back(input[i]);
+  out->is_dense = true;
+  if (removed) *removed = n - out->size();
+  return out;
+}
+
+Cloud::Ptr voxelDownsamplePcl(const Cloud& input, double voxel_size) {
   if (!(voxel_size > 0.0)) throw std::invalid_argument("voxel size must be > 0 m");
   Cloud::Ptr out(new Cloud);
   if (input.empty()) return out;
@@ -27,12 +272,11 @@ Cloud::Ptr voxelDownsample(const Cloud& input, double voxel_size) {
   grid.setInputCloud(input.makeShared());
   const float leaf = static_cast<float>(voxel_size);
   grid.setLeafSize(leaf, leaf, leaf);
-  // A 30 mm part at 0.1 mm voxels is far below PCL's int32 index limit; keep the default check.
   grid.filter(*out);
   return out;
 }
 
-Cloud::Ptr removeOutliers(const Cloud& input, int mean_k, double stddev, std::size_t* removed) {
+Cloud::Ptr removeOutliersPcl(const Cloud& input, int mean_k, double stddev, std::size_t* removed) {
   Cloud::Ptr out(new Cloud);
   if (mean_k <= 0 || static_cast<int>(input.size()) <= mean_k) {
     *out = input;
@@ -51,8 +295,12 @@ Cloud::Ptr removeOutliers(const Cloud& input, int mean_k, double stddev, std::si
 Cloud::Ptr filterCloud(const Cloud& input, const FilterParams& params, FilterStats* stats) {
   FilterStats s;
   s.input = input.size();
-  Cloud::Ptr finite = removeNonFinite(input, &s.non_finite);
-  Cloud::Ptr down = params.voxel_size > 0.0 ? voxelDownsample(*finite, params.voxel_size) : finite;
+  Cloud::Ptr down;
+  if (params.voxel_size > 0.0) {
+    down = voxelDownsample(input, params.voxel_size, &s.non_finite);  // skips non-finite points itself
+  } else {
+    down = removeNonFinite(input, &s.non_finite);
+  }
   s.after_voxel = down->size();
   Cloud::Ptr clean = removeOutliers(*down, params.outlier_mean_k, params.outlier_stddev, &s.outliers);
   s.output = clean->size();

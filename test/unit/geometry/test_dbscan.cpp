@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "laam_correction/geometry/dbscan.hpp"
@@ -74,4 +75,28 @@ TEST(Dbscan, EmptyInputAndBadParameters) {
   EXPECT_EQ(dbscan({}, {0.001, 3}).cluster_count, 0);
   EXPECT_THROW(dbscan({{0, 0}}, {0.0, 3}), std::invalid_argument);
   EXPECT_THROW(dbscan({{0, 0}}, {0.001, 0}), std::invalid_argument);
+}
+
+TEST(Dbscan, GridAndKdTreeGiveTheSameLabels) {
+  // A dense part-top-like patch with gaps and noise: the grid of eps cells serves it. The same
+  // points plus one far away (too spread out for a dense grid: the KD-tree serves them) must get
+  // the same labels and kinds, the far point being noise.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.01, 0.01);
+  std::vector<Point2> pts;
+  while (pts.size() < 4000) {
+    const Point2 p(u(rng), u(rng));
+    if (std::abs(p.x()) > 0.001 || p.y() > 0.004) pts.push_back(p);  // a slot splits one blob
+  }
+  const DbscanParams params{0.0005, 8};
+  const DbscanResult grid = dbscan(pts, params);
+  std::vector<Point2> spread = pts;
+  spread.emplace_back(100.0, 100.0);
+  const DbscanResult tree = dbscan(spread, params);
+  ASSERT_GT(grid.cluster_count, 1);
+  EXPECT_EQ(tree.cluster_count, grid.cluster_count);
+  EXPECT_EQ(std::vector<int>(tree.labels.begin(), tree.labels.end() - 1), grid.labels);
+  EXPECT_EQ(std::vector<PointKind>(tree.kinds.begin(), tree.kinds.end() - 1), grid.kinds);
+  EXPECT_EQ(tree.labels.back(), DbscanResult::kNoise);
+  EXPECT_THROW(dbscan({{0, 0}, {std::nan(""), 0}}, params), std::invalid_argument);
 }
