@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "laam_correction/geometry/cloud_filter.hpp"
+#include "laam_correction/geometry/geometry_types.hpp"
 
 namespace laam {
 
@@ -30,5 +31,9 @@ struct SyntheticSurfaceParams {
 
 /// Samples the synthetic surface on a grid with Gaussian noise (x y z, m).
 Cloud::Ptr syntheticSurface(const SyntheticSurfaceParams& params);
+
+/// The same surface, keeping only the samples inside the cross-section (a part top cut free of
+/// the substrate, e.g. non-convex with holes): the large-format benchmark's input.
+Cloud::Ptr syntheticSurface(const SyntheticSurfaceParams& params, const PolygonWithHoles& section);
 
 }  // namespace laam

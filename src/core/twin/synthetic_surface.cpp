@@ -3,6 +3,8 @@
 #include <cmath>
 #include <random>
 
+#include "laam_correction/geometry/section_query.hpp"
+
 namespace laam {
 
 Cloud::Ptr syntheticSurface(const SyntheticSurfaceParams& p) {
@@ -24,6 +26,18 @@ Cloud::Ptr syntheticSurface(const SyntheticSurfaceParams& p) {
       if (p.noise_sigma > 0) z += noise(rng);
       cloud->push_back(pcl::PointXYZ(x, y, z));
     }
+  cloud->width = cloud->size();
+  cloud->height = 1;
+  return cloud;
+}
+
+Cloud::Ptr syntheticSurface(const SyntheticSurfaceParams& params, const PolygonWithHoles& section) {
+  Cloud::Ptr all = syntheticSurface(params);
+  const SectionQuery inside(section);
+  Cloud::Ptr cloud(new Cloud);
+  cloud->reserve(all->size());
+  for (const auto& p : all->points)
+    if (inside.contains(p.x, p.y)) cloud->push_back(p);
   cloud->width = cloud->size();
   cloud->height = 1;
   return cloud;
