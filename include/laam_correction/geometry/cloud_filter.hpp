@@ -1,8 +1,8 @@
 // Step 1 of the pipeline (paper Sec. 3): voxel-grid down-sampling by centroid and removal
 // of isolated noise points. Non-finite points (NaN, +-inf: REP-117 "no return") are dropped
 // and counted before anything else touches the cloud. The two filters are hand-written (hashed
-// voxel grid, grid k-nearest neighbours) with PCL's semantics and ~10x PCL's speed; PCL's own
-// filters stay as the reference (docs/benchmarks.md says why).
+// voxel grid, grid k-nearest neighbours) with PCL's semantics at ~2.5x PCL's speed; PCL's own
+// filters stay as the reference (docs/algorithms.md says why, docs/benchmarks.md measures it).
 #pragma once
 
 #include <pcl/point_cloud.h>
