@@ -116,6 +116,9 @@ class RwsClient : public RwsApi {
   /// The controller's error text in a reply body (JSON status.msg or XHTML class="msg"),
   /// or the body itself, trimmed and shortened, if it has neither.
   static std::string errorText(const std::string& body);
+  /// The messages of an event-log reply body (JSON `_embedded._state` items of type
+  /// elog-message-li, or XHTML `<li class="elog-message-li">`), in the order listed.
+  static std::vector<RwsElogMessage> parseEventLog(const std::string& body);
 
  private:
   std::string readField(const std::string& resource, const std::string& field);

@@ -296,9 +296,12 @@ std::string RwsClient::operationMode() { return readField("/rw/panel/opmode", "o
 
 std::vector<RwsElogMessage> RwsClient::eventLog(int domain) {
   const std::string resource = "/rw/elog/" + std::to_string(domain) + "?lang=en";
-  const RwsResponse response = request("GET", withJson(resource));
+  return parseEventLog(request("GET", withJson(resource)).body);
+}
+
+std::vector<RwsElogMessage> RwsClient::parseEventLog(const std::string& body) {
   std::vector<RwsElogMessage> messages;
-  const auto json = nlohmann::json::parse(response.body, nullptr, false);
+  const auto json = nlohmann::json::parse(body, nullptr, false);
   auto field = [](const nlohmann::json& item, const char* key) {
     const auto it = item.find(key);
     return it == item.end() ? std::string() : trim(jsonValueText(*it));
@@ -332,8 +335,7 @@ std::vector<RwsElogMessage> RwsClient::eventLog(int domain) {
   }
   // XHTML: <li class="elog-message-li" title="/rw/elog/0/12"> with spans inside.
   static const std::regex item_re("<li class=\"elog-message-li\" title=\"([^\"]*)\">([\\s\\S]*?)</li>");
-  for (auto it = std::sregex_iterator(response.body.begin(), response.body.end(), item_re);
-       it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(body.begin(), body.end(), item_re); it != std::sregex_iterator(); ++it) {
     const std::string inner = (*it)[2].str();
     RwsElogMessage m;
     m.sequence = sequenceOf((*it)[1].str());
