@@ -11,7 +11,7 @@
   <arg name="controller_ip" default="127.0.0.1" doc="IRC5 address (sim: the emulator on loopback)"/>
   <arg name="rws_port" default="$(eval 28080 if arg('sim') else 80)" doc="RWS 1.0 HTTP port (IRC5: 80)"/>
   <arg name="rws_user" default="Default User"/>
-  <arg name="rws_password" default="robotics"/>
+  <arg name="rws_password_file" default="" doc="file with the RWS password (else $LAAM_RWS_PASSWORD, else robotics)"/>
   <arg name="egm_port" default="6510" doc="UDP port the controller's EGM UdpUc device sends to"/>
   <arg name="time_scale" default="10.0" doc="sim: controller seconds per wall second"/>
   <arg name="egm_rate" default="50.0" doc="sim: EGM messages per controller second (IRC5: 250)"/>
@@ -50,10 +50,13 @@
       <param name="host" value="$(arg controller_ip)"/>
       <param name="port" value="$(arg rws_port)"/>
       <param name="user" value="$(arg rws_user)"/>
-      <param name="password" value="$(arg rws_password)"/>
+      <param name="password_file" value="$(arg rws_password_file)"/>
       <param name="egm_port" value="$(arg egm_port)"/>
       <param name="publish_clock" value="$(arg sim)"/>
       <param name="laser_state_from_egm" value="$(arg sim)"/>  <!-- the emulator's outputs at the EGM rate -->
+      <!-- s of controller time (docs/controller_setup.md): 0.5 s of wall time at any time scale -->
+      <param name="heartbeat_limit"
+             value="$(eval (0.5 * float(arg('time_scale'))) if str(arg('sim')).lower() == 'true' else 0.5)"/>
     </node>
 
     <node name="hand_eye_assembler" pkg="nodelet" type="nodelet"

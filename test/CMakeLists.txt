@@ -85,7 +85,8 @@ laam_add_gtest(test_egm_receiver SOURCES unit/abb/test_egm_receiver.cpp LIBS laa
 # ProgramRunner (the bridge's program execution) against the fake IRC5 in-process.
 laam_add_gtest(test_program_runner SOURCES unit/abb/test_program_runner.cpp
   LIBS laam_abb laam_digest_auth PkgConfig::CPP_HTTPLIB Threads::Threads)
-laam_add_gtest(test_rapid_interpreter SOURCES unit/abb/rapid/test_rapid_interpreter.cpp LIBS laam_core)
+laam_add_gtest(test_rapid_interpreter SOURCES unit/abb/rapid/test_rapid_interpreter.cpp
+  unit/abb/rapid/test_rapid_interrupts.cpp LIBS laam_core)
 laam_add_gtest(test_program_validator SOURCES unit/abb/rapid/test_program_validator.cpp LIBS laam_core)
 # RapidMotion's defaults against config/bridge.yaml and cell.launch, read as the tools read them.
 laam_add_gtest(test_rapid_motion_config SOURCES unit/abb/rapid/test_rapid_motion_config.cpp
@@ -93,6 +94,9 @@ laam_add_gtest(test_rapid_motion_config SOURCES unit/abb/rapid/test_rapid_motion
 
 laam_add_gtest(test_controller_emulator SOURCES unit/emulator/test_controller_emulator.cpp
   LIBS laam_abb_emulator)
+# Fault injection: the bridge's runner (forked child, SIGKILL) against the emulator; interlock.
+laam_add_gtest(test_interlock_faults SOURCES unit/emulator/test_interlock_faults.cpp
+  LIBS laam_abb_emulator laam_abb)
 
 laam_add_gtest(test_build_record SOURCES unit/cell/test_build_record.cpp LIBS laam_core)
 # The ROS-side message conversions and plan markers (message headers, no ROS master).

@@ -34,12 +34,15 @@ set(LAAM_CORE_ABB
   abb/rapid/rapid_writer_data.cpp
   abb/rapid/rapid_writer_layout.cpp
   abb/rapid/rapid_writer_emit.cpp
+  abb/rapid/rapid_writer_interlock.cpp
   abb/rapid/rapid_lexer.cpp
   abb/rapid/rapid_types.cpp
   abb/rapid/rapid_parser.cpp
   abb/rapid/rapid_checker.cpp
   abb/rapid/rapid_task.cpp
   abb/rapid/rapid_motion.cpp
+  abb/rapid/rapid_interrupts.cpp
+  abb/rws_password.cpp
   abb/rapid/program_validator.cpp)
 set(LAAM_CORE_CELL
   cell/build_cycle.cpp

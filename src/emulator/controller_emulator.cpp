@@ -26,6 +26,11 @@ ControllerEmulator::ControllerEmulator(EmulatorOptions options)
     log(3, code, code / 10000 == 5 ? "Motion error" : "Execution error",
         module + " line " + std::to_string(line) + ": " + reason);
   };
+  for (const auto& [event, routine] : options_.event_routines) task_.setEventRoutine(event, routine);
+  task_.setOutputsOffOnStop(options_.outputs_off_on_stop);
+  task_.on_elog = [this](int msgtype, const std::string& title, const std::string& reason) {
+    log(msgtype, 80001, title, reason);  // ErrWrite: user message 80001
+  };
   task_.on_io = [this](const rapid::IoEvent& e) {
     io_events_.push_back(e);
     if (io_events_.size() > 100000) io_events_.erase(io_events_.begin());
@@ -33,7 +38,7 @@ ControllerEmulator::ControllerEmulator(EmulatorOptions options)
   task_.on_program_end = [this] {
     program_ended_ = true;
     log(1, 10125, "Program stopped",
-        "Task " + options_.task + ": the program has reached the end of main (cycle once).");
+        "Task " + options_.task + ": the program has ended (end of main, cycle once, or EXIT).");
   };
 }
 
@@ -150,17 +155,39 @@ void ControllerEmulator::clockLoop() {
   }
 }
 
+void ControllerEmulator::emergencyStopLocked(const std::string& why) {
+  if (ctrlstate_ == "emergencystop") return;
+  task_.emergencyStop();
+  ctrlstate_ = "emergencystop";
+  log(3, 10013, "Emergency stop state", "The emergency stop circuit has been opened (" + why + ").");
+}
+
+void ControllerEmulator::motionErrorLocked(const std::string& why) {
+  if (task_.state() == rapid::RapidTask::State::Running)
+    task_.raiseError("50204 Motion supervision: collision detected (" + why + ")");
+}
+
+void ControllerEmulator::emergencyStop() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  emergencyStopLocked("emulator fault injection");
+}
+
+void ControllerEmulator::motionError() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  motionErrorLocked("emulator fault injection");
+}
+
 void ControllerEmulator::tick() {
   bool drop_now = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     task_.step(0.004);
     time_ += 0.004;
-    if (options_.estop_at >= 0 && time_ >= options_.estop_at && ctrlstate_ != "emergencystop") {
-      task_.emergencyStop();
-      ctrlstate_ = "emergencystop";
-      log(3, 10013, "Emergency stop state",
-          "The emergency stop circuit has been opened (emulator fault option --estop-at).");
+    if (options_.estop_at >= 0 && time_ >= options_.estop_at && ctrlstate_ != "emergencystop")
+      emergencyStopLocked("emulator fault option --estop-at");
+    if (options_.motion_error_at >= 0 && time_ >= options_.motion_error_at && !motion_error_done_) {
+      motion_error_done_ = true;
+      motionErrorLocked("emulator fault option --motion-error-at");
     }
     if (options_.drop_connection_after >= 0 && time_ >= options_.drop_connection_after && !dropped_) {
       dropped_ = true;

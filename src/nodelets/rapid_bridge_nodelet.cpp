@@ -22,6 +22,7 @@
 
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 
 #include "laam_correction/ExecuteProgramAction.h"
 #include "laam_correction/RobotState.h"
@@ -30,6 +31,7 @@
 #include "laam_correction/abb/rapid/rapid_print_config.hpp"
 #include "laam_correction/abb/rws_client.hpp"
 #include "ros_support/goal_registry.hpp"
+#include "ros_support/guarded.hpp"
 #include "ros_support/msg_conversions.hpp"
 #include "ros_support/ros_param_source.hpp"
 
@@ -90,18 +92,25 @@ void RapidBridgeNodelet::onInit() {
   state_pub_ = nh.advertise<laam_correction::RobotState>("/laam/robot/state", 10, /*latch=*/true);
   if (publish_clock_) clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 50);
 
+  // Every callback guarded (ros_support/guarded.hpp): none may take the manager down.
+  const char* who = "RapidBridge";
   laam::ProgramRunnerCallbacks cb;
-  cb.state_changed = [this] { publishState(); };
+  cb.state_changed = [this, who] { guarded(who, "state publish", [&] { publishState(); }); };
   cb.log = [this](laam::RunnerLogLevel l, const std::string& t, bool throttled) { onLog(l, t, throttled); };
-  cb.egm_message = [this](const laam::EgmState& s) { onEgm(s); };
-  cb.egm_joints = [this](const laam::EgmState& s) { onEgmJoints(s); };
-  cb.feedback = [this](std::uint64_t id, const std::string& state, const std::string& program, double elapsed) {
-    if (auto goal = goals_.get(id)) goal->publishFeedback(toExecuteFeedback(state, program, elapsed));
+  cb.egm_message = [this, who](const laam::EgmState& s) { guarded(who, "EGM clock", [&] { onEgm(s); }); };
+  cb.egm_joints = [this, who](const laam::EgmState& s) { guarded(who, "joint states", [&] { onEgmJoints(s); }); };
+  cb.feedback = [this, who](std::uint64_t id, const std::string& state, const std::string& program, double elapsed) {
+    guarded(who, "action feedback", [&] {
+      if (auto goal = goals_.get(id)) goal->publishFeedback(toExecuteFeedback(state, program, elapsed));
+    });
   };
-  cb.job_done = [this](const laam::ProgramJob& j, const laam::ProgramOutcome& o) { onJobDone(j, o); };
-  cb.job_dropped = [this](const laam::ProgramJob& job, const std::string& message, bool laser_off) {
-    // Ended before it started: aborted.
-    if (auto goal = goals_.take(job.goal)) goal->setAborted(toDroppedResult(job, message, laser_off), message);
+  cb.job_done = [this, who](const laam::ProgramJob& j, const laam::ProgramOutcome& o) {
+    guarded(who, "action result", [&] { onJobDone(j, o); });
+  };
+  cb.job_dropped = [this, who](const laam::ProgramJob& job, const std::string& message, bool laser_off) {
+    guarded(who, "action result", [&] {  // ended before it started: aborted
+      if (auto goal = goals_.take(job.goal)) goal->setAborted(toDroppedResult(job, message, laser_off), message);
+    });
   };
   cb.now = [] { return ros::Time::now().toSec(); };  // ROS time: feedback elapsed, result duration
   rws_ = std::make_unique<laam::RwsClient>(rws_options_);
@@ -111,13 +120,29 @@ void RapidBridgeNodelet::onInit() {
                options_.egm_bind_address.c_str(), runner_->egmPort(), publish_clock_ ? "true" : "false");
   runner_->start();
   // Wall timer: with use_sim_time, ROS time only moves while the controller streams.
-  state_timer_ = nh.createWallTimer(ros::WallDuration(0.1), [this](const ros::WallTimerEvent&) { publishState(); });
-  program_sub_ = pnh.subscribe("program", 2, &RapidBridgeNodelet::programCallback, this);
-  stop_srv_ = pnh.advertiseService("stop", &RapidBridgeNodelet::stopService, this);
+  state_timer_ = nh.createWallTimer(ros::WallDuration(0.1), [this, who](const ros::WallTimerEvent&) {
+    guarded(who, "state timer", [&] { publishState(); });
+  });
+  program_sub_ =
+      pnh.subscribe<laam_correction::ToolPath>("program", 2, [this, who](const laam_correction::ToolPath::ConstPtr& m) {
+        if (!guarded(who, "~program", [&] { programCallback(m); })) runner_->event("~program request failed", true);
+      });
+  stop_srv_ = pnh.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+      "stop", [this, who](std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res) {
+        if (guarded(who, "~stop", [&] { stopService(req, res); })) return true;
+        res.success = false;
+        res.message = "stop failed inside the bridge (see its log)";
+        return true;
+      });
   // ActionServer (not SimpleActionServer): goal and cancel callbacks only hand work to the
   // runner's worker thread, so the nodelet's callback queue never blocks on a running program.
   action_server_ = std::make_unique<ExecuteServer>(
-      pnh, "execute", [this](GoalHandle g) { goalCallback(g); }, [this](GoalHandle g) { cancelCallback(g); },
+      pnh, "execute",
+      [this, who](GoalHandle g) {
+        if (guarded(who, "~execute goal", [&] { goalCallback(g); })) return;
+        guarded(who, "~execute abort", [&] { g.setAborted(laam_correction::ExecuteProgramResult(), "bridge error"); });
+      },
+      [this, who](GoalHandle g) { guarded(who, "~execute cancel", [&] { cancelCallback(g); }); },
       /*auto_start=*/false);
   action_server_->start();
 }
@@ -127,7 +152,14 @@ void RapidBridgeNodelet::loadParameters(ros::NodeHandle& pnh) {
   pnh.param<std::string>("host", rws_options_.host, "127.0.0.1");  // controller IP / name
   pnh.param("port", rws_options_.port, 80);                        // RWS 1.0 HTTP port
   pnh.param<std::string>("user", rws_options_.user, "Default User");
-  pnh.param<std::string>("password", rws_options_.password, "robotics");
+  // The password never goes through the parameter server (rws_password.hpp).
+  if (pnh.hasParam("password"))
+    throw std::runtime_error(
+        "RapidBridge: ~password is not read (it would sit on the parameter server in plain "
+        "text): give ~password_file or the environment variable LAAM_RWS_PASSWORD");
+  std::string password_file;
+  pnh.param<std::string>("password_file", password_file, "");  // path; "" = LAAM_RWS_PASSWORD or the default
+  rws_options_.password = laam::loadRwsPassword(password_file);
   pnh.param<std::string>("task", rws_options_.task, "T_ROB1");  // RAPID motion task
   pnh.param<std::string>("mastership_domain", rws_options_.mastership_domain, "rapid");
   pnh.param("connect_timeout", rws_options_.connect_timeout, 2.0);  // s
@@ -139,12 +171,12 @@ void RapidBridgeNodelet::loadParameters(ros::NodeHandle& pnh) {
   pnh.param("require_egm", options_.require_egm, true);
   pnh.param("require_motors_on", options_.require_motors_on, true);
   // Supervision periods.
-  pnh.param("poll_period", options_.poll_period, 0.02);                   // s (wall)
-  pnh.param("status_period", options_.status_period, 0.5);                // s (wall)
-  pnh.param("start_grace", options_.start_grace, 1.0);                    // s (wall)
-  pnh.param("fault_retry_time", options_.fault_retry_time, 5.0);          // s (wall)
-  pnh.param("max_program_duration", options_.max_program_duration, 0.0);  // s (wall), 0 = none
-  pnh.param("feedback_period", options_.feedback_period, 0.1);            // s (wall), action feedback
+  pnh.param("poll_period", options_.poll_period, 0.02);                      // s (wall)
+  pnh.param("status_period", options_.status_period, 0.5);                   // s (wall)
+  pnh.param("start_grace", options_.start_grace, 1.0);                       // s (wall)
+  pnh.param("fault_retry_time", options_.fault_retry_time, 5.0);             // s (wall)
+  pnh.param("max_program_duration", options_.max_program_duration, 3600.0);  // s (wall), 0 = none
+  pnh.param("feedback_period", options_.feedback_period, 0.1);               // s (wall), action feedback
   // Simulation: take RobotState.laser_on from the EGM test signals the controller emulator sends
   // (its outputs at the EGM rate, stamped with the controller clock) instead of RWS polling, which
   // is 0.2 s of controller time late at time scale 10. Never on a real IRC5.
@@ -177,6 +209,10 @@ void RapidBridgeNodelet::loadParameters(ros::NodeHandle& pnh) {
   // same reader laam_experiment uses on config/bridge.yaml (rapid_print_config.hpp).
   RosParamSource params{pnh, "RapidBridge"};
   laam::readRapidPrintOptions(params, options_.print_options, "RapidBridge");
+  // Controller-side interlock (docs/controller_setup.md): limit in s of the controller clock.
+  pnh.param("interlock", options_.print_options.interlock, true);
+  pnh.param<std::string>("heartbeat_output", options_.print_options.heartbeat_output, "doLaamHeartbeat");
+  pnh.param("heartbeat_limit", options_.print_options.heartbeat_limit, 0.5);  // s (controller clock)
   pnh.param<std::string>("scan_trigger_output", options_.scan_options.scan_trigger_output, "doScanTrigger");
   pnh.param("scan_speed", options_.scan_options.scan_speed, options_.scan_options.scan_speed);  // m/s
   options_.scan_options.tool.head_offset = laam::readVector3(

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <thread>
 
+#include "laam_correction/abb/rws_password.hpp"
 #include "laam_correction/emulator/controller_emulator.hpp"
 
 namespace po = boost::program_options;
@@ -19,18 +20,26 @@ void onSignal(int) { g_stop = 1; }
 int main(int argc, char** argv) {
   laam::emu::EmulatorOptions o;
   std::string signals;
+  std::vector<std::string> event_routines;
+  std::string password_file;
   po::options_description desc("abb_controller_emulator options");
   desc.add_options()("help,h", "show this help")("bind", po::value(&o.bind_address)->default_value(o.bind_address),
                                                  "HTTP bind address (keep loopback in tests)")(
       "port", po::value(&o.port)->default_value(o.port), "HTTP port for RWS 1.0 (0 = ephemeral, printed on stdout)")(
       "user", po::value(&o.user)->default_value(o.user), "RWS user name (digest authentication)")(
-      "password", po::value(&o.password)->default_value(o.password), "RWS password")(
+      "password-file", po::value(&password_file),
+      "file whose first line is the RWS password (else $LAAM_RWS_PASSWORD, else robotics)")(
       "egm-host", po::value(&o.egm_host)->default_value(o.egm_host), "EGM destination IPv4 address")(
       "egm-port", po::value(&o.egm_port)->default_value(o.egm_port), "EGM destination UDP port (0 = no EGM)")(
       "egm-rate", po::value(&o.egm_rate)->default_value(o.egm_rate), "EGM rate, Hz of controller time (<= 250)")(
       "time-scale", po::value(&o.time_scale)->default_value(o.time_scale), "controller seconds per real second")(
       "signals", po::value(&signals),
-      "comma-separated digital outputs (default doLaserOn,doScanTrigger,doPowderOn,doGasOn)")(
+      "comma-separated digital outputs (default doLaserOn,doScanTrigger,doPowderOn,doGasOn,doLaamHeartbeat)")(
+      "event-routine", po::value(&event_routines),
+      "EVENT=ROUTINE (repeatable; replaces the default laamOutputsOff for STOP, QSTOP, RESTART, RESET); "
+      "'none' registers none")("outputs-off-on-stop",
+                               "NOT an IRC5: every output off on program stop, emergency stop and execution error")(
+      "motion-error-at", po::value(&o.motion_error_at), "fault: motion error 50204 at S s of controller time")(
       "motors-off", "start in motors-off state (RWS setctrlstate switches motors on)")(
       "refuse-upload", "fault: PUT /fileservice answers 403")(
       "drop-connection-after", po::value(&o.drop_connection_after),
@@ -63,6 +72,25 @@ int main(int argc, char** argv) {
         cur += c;
       }
     }
+  }
+  if (vm.count("event-routine")) {
+    o.event_routines.clear();
+    for (const auto& e : event_routines) {
+      if (e == "none") continue;
+      const auto eq = e.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == e.size()) {
+        std::cerr << "abb_controller_emulator: --event-routine wants EVENT=ROUTINE, got '" << e << "'\n";
+        return 2;
+      }
+      o.event_routines[e.substr(0, eq)] = e.substr(eq + 1);
+    }
+  }
+  o.outputs_off_on_stop = vm.count("outputs-off-on-stop") > 0;
+  try {  // not on the command line: it would show in ps and in roslaunch's log
+    o.password = laam::loadRwsPassword(password_file);
+  } catch (const std::exception& e) {
+    std::cerr << "abb_controller_emulator: " << e.what() << "\n";
+    return 2;
   }
   o.motors_on = vm.count("motors-off") == 0;
   o.refuse_upload = vm.count("refuse-upload") > 0;

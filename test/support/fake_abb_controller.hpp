@@ -71,6 +71,16 @@ class FakeAbbController {
     std::lock_guard<std::mutex> lock(mutex_);
     return signals_["doLaserOn"];
   }
+  // A digital signal as someone else (the FlexPendant, another client) set it.
+  void setSignal(const std::string& name, bool value) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    signals_[name] = value;
+  }
+  // How often the signal was written over RWS (the bridge's heartbeat toggles).
+  int signalWrites(const std::string& name) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return signal_writes_[name];
+  }
   bool running() {
     std::lock_guard<std::mutex> lock(mutex_);
     updateExecution();
@@ -188,6 +198,7 @@ class FakeAbbController {
         res.set_content(state("ios-signal-li", "lvalue", signals_[name] ? "1" : "0"), "application/json");
       } else if (action == "set") {
         signals_[name] = req.get_param_value("lvalue") == "1";
+        ++signal_writes_[name];
       }
     } else if (path == "/rw/panel/ctrlstate") {
       res.status = 200;
@@ -285,6 +296,7 @@ class FakeAbbController {
   std::map<std::string, std::string> files_;
   std::set<std::string> loaded_;
   std::map<std::string, bool> signals_;
+  std::map<std::string, int> signal_writes_;
   bool mastership_ = false;
   bool running_ = false;
   int starts_ = 0, stops_ = 0;

@@ -33,22 +33,22 @@ namespace laam {
 struct ProgramRunnerOptions {
   int egm_port = 6510;  // UDP port the controller streams EgmRobot to (0: ephemeral)
   std::string egm_bind_address = "0.0.0.0";
-  double egm_timeout = 0.5;           // s (wall), no EgmRobot for this long = stream lost
-  bool require_egm = true;            // refuse to start without a live EGM stream
-  bool require_motors_on = true;      // refuse to start unless ctrlstate is motoron
-  double poll_period = 0.02;          // s (wall), execution / output polling while running
-  double status_period = 0.5;         // s (wall), panel / output polling while idle
-  double start_grace = 1.0;           // s (wall), "stopped" this long after start = finished
-  double fault_retry_time = 5.0;      // s (wall), keep trying to stop / switch off after a fault
-  double max_program_duration = 0.0;  // s (wall), 0 = no limit
-  double feedback_period = 0.1;       // s (wall), feedback while a program runs
-  double request_timeout = 5.0;       // s, the RWS client's (bounds how long stop() waits)
-  bool laser_state_from_egm = false;  // laser_on / scan_trigger from EGM test signals (simulation)
-  int egm_laser_signal = 0;           // index into EgmRobot.testSignals
-  int egm_scan_signal = 1;            // index into EgmRobot.testSignals
-  ProgramLimits limits;               // work envelope (m) and speeds (m/s)
-  RapidPrintOptions print_options;    // print programs (and the laser output's name)
-  RapidScanOptions scan_options;      // scan programs (and the scan trigger's name)
+  double egm_timeout = 0.5;              // s (wall), no EgmRobot for this long = stream lost
+  bool require_egm = true;               // refuse to start without a live EGM stream
+  bool require_motors_on = true;         // refuse to start unless ctrlstate is motoron
+  double poll_period = 0.02;             // s (wall), execution / output polling while running
+  double status_period = 0.5;            // s (wall), panel / output polling while idle
+  double start_grace = 1.0;              // s (wall), "stopped" this long after start = finished
+  double fault_retry_time = 5.0;         // s (wall), keep trying to stop / switch off after a fault
+  double max_program_duration = 3600.0;  // s (wall), 0 = no limit (on by default: a hung program ends)
+  double feedback_period = 0.1;          // s (wall), feedback while a program runs
+  double request_timeout = 5.0;          // s, the RWS client's (bounds how long stop() waits)
+  bool laser_state_from_egm = false;     // laser_on / scan_trigger from EGM test signals (simulation)
+  int egm_laser_signal = 0;              // index into EgmRobot.testSignals
+  int egm_scan_signal = 1;               // index into EgmRobot.testSignals
+  ProgramLimits limits;                  // work envelope (m) and speeds (m/s)
+  RapidPrintOptions print_options;       // print programs (and the laser output's name)
+  RapidScanOptions scan_options;         // scan programs (and the scan trigger's name)
 };
 
 /// Gives the scan program what it shares with the print program: one payload on the flange (head
@@ -161,6 +161,9 @@ class ProgramRunner {
  private:
   void egmLoop();
   void workerLoop();
+  void workerStep();                            // one wait for a job / status poll, or one job
+  void internalError(const std::string& what);  // an exception reached the worker: stop, laser off, report
+  bool laserOffRetrying(std::string* error);    // laserOff() until it is confirmed or fault_retry_time
   ProgramOutcome runJob(const ProgramJob& job);
   void feedback(const std::string& state);
   // Laser (and scan trigger) off, program stopped; retries while the link is down, up to
@@ -184,6 +187,7 @@ class ProgramRunner {
   mutable std::mutex mutex_;  // guards everything below
   std::condition_variable job_cv_, done_cv_;
   std::optional<ProgramJob> pending_;
+  std::optional<ProgramJob> running_job_;  // the job runJob() works on (for an internal error's report)
   bool busy_ = false;
   std::uint64_t current_goal_ = 0;  // goal of the running job, 0 = none
   bool cancel_requested_ = false;   // the running goal was cancelled

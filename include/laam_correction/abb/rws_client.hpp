@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "laam_correction/abb/rws_api.hpp"
+#include "laam_correction/abb/rws_password.hpp"  // RwsOptions::password comes from loadRwsPassword
 
 namespace laam {
 

@@ -41,8 +41,18 @@ struct EmulatorOptions {
   bool refuse_upload = false;         // PUT /fileservice answers 403
   double drop_connection_after = -1;  // s of controller time: HTTP server and EGM go silent
   double estop_at = -1;               // s of controller time: emergency stop
+  double motion_error_at = -1;        // s of controller time: motion error 50204 (motion supervision)
   bool motors_on = true;              // start in motors-on (AUTO), as after the operator's motors-on
-  std::vector<std::string> signals = {"doLaserOn", "doScanTrigger", "doPowderOn", "doGasOn"};
+  // doLaamHeartbeat: the virtual output the bridge toggles for the interlock (docs/controller_setup.md).
+  std::vector<std::string> signals = {"doLaserOn", "doScanTrigger", "doPowderOn", "doGasOn", "doLaamHeartbeat"};
+  // SYS / Event Routine: event -> routine, as the site configures it (docs/controller_setup.md).
+  // POWER_ON is not emulated: the emulator starts with every output at its EIO default 0.
+  std::map<std::string, std::string> event_routines = {{"STOP", "laamOutputsOff"},
+                                                       {"QSTOP", "laamOutputsOff"},
+                                                       {"RESTART", "laamOutputsOff"},
+                                                       {"RESET", "laamOutputsOff"}};
+  // Not an IRC5 (which keeps every output): every output off on stop, E-stop and execution error.
+  bool outputs_off_on_stop = false;
   std::string signal_device = "Local/DRV_1";  // network/device shown in signal paths
   rapid::MotionConfig motion;
 };
@@ -83,6 +93,10 @@ class ControllerEmulator {
   int output(const std::string& signal) const;
   /// Every digital-output change since start() (program, RWS or fault), oldest first.
   std::vector<rapid::IoEvent> ioEvents() const;
+  /// Fault injection now (tests): an emergency stop, as --estop-at does at a set time.
+  void emergencyStop();
+  /// Fault injection now (tests): motion error 50204 of a running program, as --motion-error-at.
+  void motionError();
 
  private:
   struct Session {
@@ -90,8 +104,10 @@ class ControllerEmulator {
   };
 
   void clockLoop();
-  void tick();     // one 4 ms controller step, under mutex_ (controller_emulator.cpp)
-  void sendEgm();  // one EgmRobot, under mutex_ (egm_stream.cpp)
+  void tick();                                       // one 4 ms controller step, under mutex_ (controller_emulator.cpp)
+  void emergencyStopLocked(const std::string& why);  // under mutex_
+  void motionErrorLocked(const std::string& why);    // under mutex_
+  void sendEgm();                                    // one EgmRobot, under mutex_ (egm_stream.cpp)
   void log(int msgtype, int code, const std::string& title, const std::string& description);
   // One RWS request, under mutex_ (rws_resources.cpp).
   void handle(const httplib::Request& req, httplib::Response& res, const std::string& method);
@@ -119,6 +135,7 @@ class ControllerEmulator {
   int elog_seq_ = 0;
   std::string ctrlstate_;  // motoron | motoroff | emergencystop
   bool program_ended_ = false;
+  bool motion_error_done_ = false;
   double time_ = 0.0;  // controller seconds
   double next_egm_ = 0.0;
   double epoch_ = 0.0;  // wall clock at start, s since 1970

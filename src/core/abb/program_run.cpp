@@ -100,6 +100,12 @@ ProgramOutcome ProgramRunner::runJob(const ProgramJob& job) {
   const auto started = std::chrono::steady_clock::now();
   auto last_feedback = started;
   const bool watch_scan = job.kind == "scan";
+  // The interlock's heartbeat (docs/controller_setup.md): toggled at every poll while the
+  // program runs; the program ends itself with the laser off when the toggles stop.
+  const RapidCommonOptions& program_options =
+      watch_scan ? static_cast<const RapidCommonOptions&>(options_.scan_options) : options_.print_options;
+  const bool heartbeat = program_options.interlock;
+  bool heartbeat_level = false;
   bool seen_running = false;
   std::string fault;
   std::string outcome;
@@ -127,6 +133,10 @@ ProgramOutcome ProgramRunner::runJob(const ProgramJob& job) {
     std::string exec;
     bool changed = false;
     try {
+      if (heartbeat) {
+        heartbeat_level = !heartbeat_level;
+        rws_.setDigitalSignal(program_options.heartbeat_output, heartbeat_level);
+      }
       exec = rws_.executionState();
       const bool laser = rws_.digitalSignal(options_.print_options.laser_output);  // always: safety
       // The scan trigger only in scan programs (one request less per poll in prints).
@@ -172,8 +182,9 @@ ProgramOutcome ProgramRunner::runJob(const ProgramJob& job) {
     } catch (const std::exception& e) {
       error = std::string("event log unreadable: ") + e.what();
     }
+    // The controller stopped it (or it ended): the laser off with the safe stop's retries.
     std::string off_error;
-    out.laser_off = laserOff(&off_error);
+    out.laser_off = laserOffRetrying(&off_error);
     outcome = (error.empty() ? "program " + program + " finished"
                              : "program " + program + " stopped by the controller: " + error) +
               ", laser off " + (out.laser_off ? "confirmed" : "NOT confirmed (" + off_error + ")");
@@ -190,6 +201,21 @@ ProgramOutcome ProgramRunner::runJob(const ProgramJob& job) {
   }
   refreshStatus(false);
   return finish(outcome, !fault.empty());
+}
+
+bool ProgramRunner::laserOffRetrying(std::string* error) {
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                             std::chrono::duration<double>(options_.fault_retry_time));
+  for (;;) {
+    std::string e;
+    if (laserOff(&e)) return true;
+    if (std::chrono::steady_clock::now() >= deadline) {
+      if (error) *error = e;
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
 }
 
 bool ProgramRunner::laserOff(std::string* error) {

@@ -16,6 +16,13 @@ void shareCommonScanOptions(ProgramRunnerOptions& o) {
   o.scan_options.approach_height = o.print_options.approach_height;
   o.scan_options.retract_height = o.print_options.retract_height;
   o.scan_options.laser_output = o.print_options.laser_output;
+  // One interlock for both programs; the print program also switches the scan trigger off.
+  o.scan_options.interlock = o.print_options.interlock;
+  o.scan_options.heartbeat_output = o.print_options.heartbeat_output;
+  o.scan_options.heartbeat_limit = o.print_options.heartbeat_limit;
+  o.scan_options.heartbeat_check_period = o.print_options.heartbeat_check_period;
+  o.scan_options.interlock_outputs.clear();
+  o.print_options.interlock_outputs = {o.scan_options.scan_trigger_output};
 }
 
 ProgramRunner::ProgramRunner(RwsApi& rws, ProgramRunnerOptions options, ProgramRunnerCallbacks callbacks)
@@ -249,22 +256,105 @@ void ProgramRunner::refreshStatus(bool with_panel) {
 }
 
 void ProgramRunner::workerLoop() {
+  {  // A bridge (re)started after a crash finds the cell as it was left: beam off first.
+    std::string error;
+    if (laserOff(&error))
+      event("bridge started: laser and scan trigger outputs switched off");
+    else
+      log(RunnerLogLevel::Warn, "bridge started: laser off NOT confirmed (" + error + ")");
+  }
   while (!shutdown_) {
+    std::string what;
+    try {
+      workerStep();
+      continue;
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+      what = "unknown exception";
+    }
+    try {
+      internalError(what);
+    } catch (...) {  // a throwing callback: the stop itself was already sent
+    }
+  }
+  // Shutdown: a job that never started ends too (the running one ended in runJob above).
+  std::optional<ProgramJob> job;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    job = std::move(pending_);
+    pending_.reset();
+  }
+  if (job && callbacks_.job_dropped)
+    callbacks_.job_dropped(*job, "program " + job->modules.front().name + " not started: ROS shutdown", false);
+}
+
+void ProgramRunner::internalError(const std::string& what) {
+  // No exception leaves the worker (std::terminate would take the whole cell process down and
+  // leave the beam as it was): stop, laser off, report, and carry on idle.
+  bool laser_off = false;
+  std::string text;
+  try {
+    text = safeStop("bridge internal error (" + what + ")", &laser_off);
+  } catch (const std::exception& e) {
+    text = "bridge internal error (" + what + "); safe stop failed: " + e.what();
+  }
+  bool had_job = false;
+  ProgramJob job;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    had_job = busy_ && running_job_.has_value();
+    if (had_job) job = *running_job_;
+    running_job_.reset();
+    busy_ = false;
+    current_goal_ = 0;
+    last_stop_result_ = text;
+    ++jobs_done_;
+  }
+  done_cv_.notify_all();
+  event(text, true);
+  if (had_job && callbacks_.job_done) {
+    ProgramOutcome outcome;
+    outcome.text = text;
+    outcome.error = true;
+    outcome.laser_off = laser_off;
+    try {
+      callbacks_.job_done(job, outcome);
+    } catch (...) {
+    }
+  }
+}
+
+void ProgramRunner::workerStep() {
+  {
     ProgramJob job;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       job_cv_.wait_for(lock, std::chrono::duration<double>(options_.status_period),
                        [&] { return shutdown_ || pending_.has_value(); });
-      if (shutdown_) break;
+      if (shutdown_) return;
       if (!pending_) {
         lock.unlock();
         refreshStatus(true);
+        bool laser_on_idle = false;
+        {
+          std::lock_guard<std::mutex> l(mutex_);
+          laser_on_idle = state_.rws_ok && (state_.laser_on || state_.scan_trigger);
+        }
+        if (laser_on_idle) {  // nothing of ours runs: whoever switched it on, the beam goes off
+          std::string error;
+          const bool ok = laserOff(&error);
+          event(std::string("laser or scan trigger output found on while idle: switched off ") +
+                    (ok ? "(confirmed)" : "NOT confirmed (" + error + ")"),
+                true);
+        }
         stateChanged();
-        continue;
+        return;
       }
       job = std::move(*pending_);
       pending_.reset();
       if (!job.cancelled) {
+        running_job_ = job;
         busy_ = true;
         stop_requested_ = false;
         cancel_requested_ = false;
@@ -288,6 +378,7 @@ void ProgramRunner::workerLoop() {
       outcome = runJob(job);
       std::lock_guard<std::mutex> lock(mutex_);
       cancelled = cancel_requested_;
+      running_job_.reset();
       busy_ = false;
       current_goal_ = 0;
       ++jobs_done_;
@@ -297,15 +388,6 @@ void ProgramRunner::workerLoop() {
     outcome.duration = std::max(0.0, now() - started);
     if (callbacks_.job_done) callbacks_.job_done(job, outcome);
   }
-  // Shutdown: a job that never started ends too (the running one ended in runJob above).
-  std::optional<ProgramJob> job;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    job = std::move(pending_);
-    pending_.reset();
-  }
-  if (job && callbacks_.job_dropped)
-    callbacks_.job_dropped(*job, "program " + job->modules.front().name + " not started: ROS shutdown", false);
 }
 
 void ProgramRunner::feedback(const std::string& state) {

@@ -18,6 +18,9 @@ RapidMotion::RapidMotion() {
   // config/bridge.yaml: SetDO at fine points with a 25 ms dwell.
   program.laser_switching = RapidPrintOptions::LaserSwitching::FinePoints;
   program.fine_point_dwell = 0.025;
+  // Offline: no PC link to supervise (the interlock's TRAPs never move the robot, so the motion
+  // is the same with it).
+  program.interlock = false;
   // cell.launch: abb_controller_emulator --acceleration 0.5 --settle-time 0.025.
   controller.tcp_acceleration = 0.5;
   controller.settle_time = 0.025;

@@ -148,6 +148,26 @@ TEST_F(ProgramRunnerTest, SquareRunsToTheEndWithLaserOffConfirmed) {
   EXPECT_TRUE(s.rws_ok);
 }
 
+// Whoever switched it on: the idle bridge switches the laser off and says so.
+TEST_F(ProgramRunnerTest, LaserFoundOnWhileIdleIsSwitchedOff) {
+  fake_->setSignal("doLaserOn", true);
+  ASSERT_TRUE(waitFor([&] { return !fake_->laserOn(); }, 5.0)) << "the idle bridge left the laser on";
+  ASSERT_TRUE(waitFor([&] { return rec_.saw(rec_.log, "found on while idle"); }, 2.0));
+}
+
+// The interlock's heartbeat is toggled while a program runs, and not while idle.
+TEST_F(ProgramRunnerTest, HeartbeatIsToggledWhileAProgramRuns) {
+  EXPECT_EQ(fake_->signalWrites("doLaamHeartbeat"), 0);
+  laam::ProgramJob job;
+  ASSERT_EQ(runner_->prepare(square(), "nominal", "workpiece", &job), "");
+  ASSERT_EQ(runner_->enqueue(std::move(job)), "");
+  ASSERT_TRUE(rec_.outcome(10.0));
+  const int writes = fake_->signalWrites("doLaamHeartbeat");
+  EXPECT_GE(writes, 3);  // the fake's program runs for ~0.5 s, polled every 20 ms
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));  // 3 idle status polls
+  EXPECT_EQ(fake_->signalWrites("doLaamHeartbeat"), writes);
+}
+
 TEST_F(ProgramRunnerTest, ProgramErrorIsTheControllersReason) {
   fake_->failNextProgram("Execution error");
   runSquare();

@@ -1,7 +1,11 @@
 // RwsClient against an in-test RWS 1.0 fake (digest challenge, cookies, recorded requests).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <chrono>
+#include <cstdlib>
+#include <fstream>
 
 #include "fake_rws_server.hpp"
 #include "laam_correction/abb/rws_client.hpp"
@@ -274,4 +278,44 @@ TEST(RwsClient, RejectsUnsafeNamesBeforeSending) {
   EXPECT_THROW(client.setDigitalSignal("do Laser", true), std::invalid_argument);
   EXPECT_THROW(client.unloadModule("A&B"), std::invalid_argument);
   EXPECT_TRUE(server.requests().empty());
+}
+
+// The password: a file's first line, else the environment, else ABB's default; a bad file is an
+// error that names the file and never shows the content.
+TEST(RwsPassword, FileThenEnvironmentThenDefault) {
+  char dir_template[] = "/tmp/laam_rws_password_XXXXXX";
+  ASSERT_NE(::mkdtemp(dir_template), nullptr);
+  const std::string dir = dir_template;
+  const std::string file = dir + "/password";
+  {
+    std::ofstream f(file);
+    f << "s3cret-pw\r\nsecond line\n";
+  }
+  ::unsetenv("LAAM_TEST_RWS_PW");
+  EXPECT_EQ(laam::loadRwsPassword(file, "LAAM_TEST_RWS_PW"), "s3cret-pw");
+  EXPECT_EQ(laam::loadRwsPassword("", "LAAM_TEST_RWS_PW"), "robotics");
+  ::setenv("LAAM_TEST_RWS_PW", "from-env", 1);
+  EXPECT_EQ(laam::loadRwsPassword("", "LAAM_TEST_RWS_PW"), "from-env");
+  EXPECT_EQ(laam::loadRwsPassword(file, "LAAM_TEST_RWS_PW"), "s3cret-pw");  // the file wins
+  ::unsetenv("LAAM_TEST_RWS_PW");
+  for (const std::string bad : {dir + "/missing", dir, std::string("/dev/zero")}) {
+    try {
+      laam::loadRwsPassword(bad, "LAAM_TEST_RWS_PW");
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+  }
+  {
+    std::ofstream f(file);
+    f << std::string(5000, 'x');
+  }
+  try {
+    laam::loadRwsPassword(file, "LAAM_TEST_RWS_PW");
+    ADD_FAILURE() << "accepted a 5000-byte file";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()).find("xxxx"), std::string::npos) << "content in the message";
+  }
+  ::unlink(file.c_str());
+  ::rmdir(dir.c_str());
 }

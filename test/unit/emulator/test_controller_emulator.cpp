@@ -388,33 +388,43 @@ TEST(ControllerEmulator, DropConnectionFault) {
   EXPECT_FALSE(sink.receive(&msg));
 }
 
-TEST(ControllerEmulator, UnreachableTargetStopsWithMotionErrorAndLaserOff) {
-  ControllerEmulator emu(testOptions());
-  Rws rws(emu.start());
-  const std::string module =
-      "MODULE FAR\n"
-      "  PERS tooldata tT:=[TRUE,[[0,0,312],[1,0,0,0]],[10,[0,0,150],[1,0,0,0],0,0,0]];\n"
-      "  PERS wobjdata wT:=[FALSE,FALSE,\"STN1\",[[0,0,0],[1,0,0,0]],[[0,0,0],[1,0,0,0]]];\n"
-      "  CONST robtarget pNear:=[[0,0,50],[0,0,1,0],[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];\n"
-      "  CONST robtarget pFar:=[[4000,0,50],[0,0,1,0],[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];\n"
-      "  PROC main()\n"
-      "    MoveJ pNear, v200, fine, tT \\WObj:=wT;\n"
-      "    SetDO doLaserOn, 1;\n"
-      "    MoveL pFar, v200, fine, tT \\WObj:=wT;\n"
-      "  ENDPROC\n"
-      "ENDMODULE\n";
-  ASSERT_EQ(rws.put("/fileservice/$HOME/FAR.mod", module)->status, 201);
-  ASSERT_EQ(rws.post("/rw/mastership?action=request")->status, 204);
-  ASSERT_EQ(rws.post("/rw/rapid/tasks/T_ROB1?action=loadmod", "modulepath=$HOME/FAR.mod&replace=false")->status, 204);
-  ASSERT_EQ(rws.post("/rw/rapid/execution?action=resetpp")->status, 204);
-  ASSERT_EQ(rws.post("/rw/rapid/execution?action=start", "regain=continue&execmode=continue&cycle=once")->status, 204);
-  ASSERT_TRUE(waitStopped(rws, 30.0));
-  bool found = false;
-  for (const auto& m : emu.eventLog()) {
-    if (m.code == 50050 && m.msgtype == 3 && m.description.find("FAR line 9") != std::string::npos) found = true;
+// The IRC5 keeps its outputs after an error: the laser goes off only through the STOP event
+// routine the site registered (the emulator's default registration: laamOutputsOff).
+TEST(ControllerEmulator, UnreachableTargetStopsWithMotionErrorLaserOffByTheEventRoutine) {
+  for (bool with_event_routine : {true, false}) {
+    ControllerEmulator emu(testOptions());
+    Rws rws(emu.start());
+    const std::string event_routine =
+        with_event_routine ? "  PROC laamOutputsOff()\n    SetDO doLaserOn, 0;\n  ENDPROC\n" : "";
+    const std::string module =
+        "MODULE FAR\n"
+        "  PERS tooldata tT:=[TRUE,[[0,0,312],[1,0,0,0]],[10,[0,0,150],[1,0,0,0],0,0,0]];\n"
+        "  PERS wobjdata wT:=[FALSE,FALSE,\"STN1\",[[0,0,0],[1,0,0,0]],[[0,0,0],[1,0,0,0]]];\n"
+        "  CONST robtarget pNear:=[[0,0,50],[0,0,1,0],[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];\n"
+        "  CONST robtarget pMid:=[[40,0,50],[0,0,1,0],[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];\n"
+        "  CONST robtarget pFar:=[[4000,0,50],[0,0,1,0],[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];\n"
+        "  PROC main()\n"
+        "    MoveJ pNear, v200, fine, tT \\WObj:=wT;\n"
+        "    SetDO doLaserOn, 1;\n"
+        "    MoveL pMid, v200, fine, tT \\WObj:=wT;\n"
+        "    MoveL pFar, v200, fine, tT \\WObj:=wT;\n"
+        "  ENDPROC\n" +
+        event_routine + "ENDMODULE\n";
+    ASSERT_EQ(rws.put("/fileservice/$HOME/FAR.mod", module)->status, 201);
+    ASSERT_EQ(rws.post("/rw/mastership?action=request")->status, 204);
+    ASSERT_EQ(rws.post("/rw/rapid/tasks/T_ROB1?action=loadmod", "modulepath=$HOME/FAR.mod&replace=false")->status, 204);
+    ASSERT_EQ(rws.post("/rw/rapid/execution?action=resetpp")->status, 204);
+    ASSERT_EQ(rws.post("/rw/rapid/execution?action=start", "regain=continue&execmode=continue&cycle=once")->status,
+              204);
+    ASSERT_TRUE(waitStopped(rws, 30.0));
+    bool found = false;
+    for (const auto& m : emu.eventLog()) {
+      if (m.code == 50050 && m.msgtype == 3 && m.description.find("FAR line 11") != std::string::npos) found = true;
+    }
+    EXPECT_TRUE(found);
+    EXPECT_EQ(field(rws.get("/rw/iosystem/signals/doLaserOn?json=1")->body, "lvalue"), with_event_routine ? "0" : "1");
+    // The program pointer is gone after the error: start needs a new resetpp.
+    EXPECT_EQ(rws.post("/rw/rapid/execution?action=start", "regain=continue&execmode=continue&cycle=once")->status,
+              400);
   }
-  EXPECT_TRUE(found);
-  EXPECT_EQ(field(rws.get("/rw/iosystem/signals/doLaserOn?json=1")->body, "lvalue"), "0");
-  // The program pointer is gone after the error: start needs a new resetpp.
-  EXPECT_EQ(rws.post("/rw/rapid/execution?action=start", "regain=continue&execmode=continue&cycle=once")->status, 400);
 }

@@ -129,6 +129,7 @@ struct DataDecl {
 /// A PROC of a module.
 struct Routine {
   bool local = false;
+  bool trap = false;  // TRAP (interrupt routine, reached only through CONNECT) rather than PROC
   std::string name;
   std::vector<Statement> body;
   int line = 0;
@@ -217,6 +218,9 @@ class RapidTask {
   void stop();
   /// Immediate stop (emergency stop): no ramp, motion and program stopped, program pointer kept.
   void emergencyStop();
+  /// An execution error from outside the program (the emulator's injected motion error): as one
+  /// raised by an instruction, the program stops, loses its pointer and runs the STOP event.
+  void raiseError(const std::string& reason);
   /// Advance the controller clock by dt seconds.
   void step(double dt);
 
@@ -255,8 +259,21 @@ class RapidTask {
   std::function<void(const IoEvent&)> on_io;
   /// Called on an execution error (the program stops and loses its pointer).
   std::function<void(int line, const std::string& module, const std::string& reason)> on_error;
-  /// Called when main returns and the motion queue is empty.
+  /// Called when main returns and the motion queue is empty, or a TRAP ran EXIT.
   std::function<void()> on_program_end;
+  /// ErrWrite: msgtype 1 information (\I), 2 warning (\W), 3 error; title and reason text.
+  std::function<void(int msgtype, const std::string& title, const std::string& reason)> on_elog;
+
+  /// Registers the global parameterless PROC `routine` for `event` (SYS / Event Routine):
+  /// START (start from main), RESTART (continue after a stop), STOP (program stopped: stop
+  /// request, Stop instruction, execution error), QSTOP (emergency stop), RESET (program
+  /// pointer set to main after a load). "" unregisters. Throws std::invalid_argument.
+  void setEventRoutine(const std::string& event, const std::string& routine);
+  /// The registered event routines by event.
+  const std::map<std::string, std::string>& eventRoutines() const { return event_routines_; }
+  /// Not what an IRC5 does (it keeps every output): switch every output off whenever the program
+  /// stops, is emergency-stopped or fails. Only for tests that want the old emulator behaviour.
+  void setOutputsOffOnStop(bool on) { outputs_off_on_stop_ = on; }
 
  private:
   struct Frame;
@@ -265,6 +282,14 @@ class RapidTask {
   struct Trigger;
 
   void fail(int line, const std::string& reason);
+  // Interrupts and event routines (rapid_interrupts.cpp).
+  bool interruptStatement(const std::string& n, const Statement& s);  // false: not an interrupt instruction
+  void runRoutineNow(std::size_t module, const Routine& r);           // a TRAP or an event routine, at once
+  void runEvent(const std::string& event);
+  void serviceInterrupts();  // pending signal interrupts and due timers, while running
+  void afterStopped();       // the program went from running to stopped: STOP event, option
+  void clearInterrupts();
+  bool endOfBlock(Frame& f);  // a finished FOR / WHILE body loops again (true) or is left
   void setOutputEvent(const std::string& signal, int value);
   bool prefetch();  // run the interpreter ahead; false when blocked on nothing to do
   bool executeStatement(const Statement& s);
@@ -296,6 +321,30 @@ class RapidTask {
       Eigen::Isometry3d::Identity();  // wobj frame in world at the current positioner angles
   std::optional<Value> active_wobj_value_;
   Value loop_value_;  // value of a FOR variable handed out by lookup()
+
+  // Interrupts: CONNECTed numbers -> (module, TRAP); ITimer and ISignalDO sources.
+  struct TimerInterrupt {
+    int intno = 0;
+    double period = 0, next = 0;  // s, controller clock
+    bool single = false;
+  };
+  struct SignalInterrupt {
+    int intno = 0;
+    std::string signal;
+    int trigger = 0;  // 0 falling, 1 rising, 2 both edges
+    bool single = false;
+  };
+  std::map<int, std::pair<std::size_t, const Routine*>> connected_;
+  std::vector<TimerInterrupt> timers_;
+  std::vector<SignalInterrupt> signal_interrupts_;
+  std::deque<int> pending_interrupts_;
+  int next_intno_ = 1;
+  bool instant_ = false;         // in a TRAP / event routine: no motion, outputs switch at once
+  bool exit_requested_ = false;  // EXIT inside a TRAP
+  bool halted_ = false;          // StopMove: the robot stands, the program runs on
+  bool started_once_ = false;    // START (from main) vs RESTART (after a stop)
+  bool outputs_off_on_stop_ = false;
+  std::map<std::string, std::string> event_routines_;  // upper-case event -> routine
 };
 
 }  // namespace rapid

@@ -95,6 +95,17 @@ struct RapidCommonOptions {
   std::string laser_output = "doLaserOn";     // digital output that switches the laser
   std::size_t max_targets_per_routine = 500;  // move instructions (= targets) per routine
   std::size_t max_targets_per_module = 2000;  // robtarget declarations per module
+  // Controller-side interlock (docs/controller_setup.md). true: the first module carries the
+  // event routine laamOutputsOff (the program's outputs and interlock_outputs off; the site
+  // registers it for STOP, QSTOP, RESTART, RESET and POWER_ON) and a PC heartbeat watchdog: a
+  // TRAP on every edge of heartbeat_output (which the bridge toggles over RWS) and a cyclic ITimer
+  // TRAP that, once no edge came for heartbeat_limit, switches those outputs off, stops the robot
+  // (StopMove), logs it (ErrWrite) and ends the program (EXIT). false: neither (offline twin).
+  bool interlock = true;
+  std::string heartbeat_output = "doLaamHeartbeat";  // virtual digital output the bridge toggles
+  double heartbeat_limit = 0.5;         // s, controller clock: outputs off no later than this after the last edge
+  double heartbeat_check_period = 0.1;  // s, ITimer period (RAPID: >= 0.1 s cyclic); limit >= 2x this
+  std::vector<std::string> interlock_outputs = {"doScanTrigger"};  // also off (the other program's output)
 };
 
 /// Settings of the print program: laser lags and switching, process outputs.

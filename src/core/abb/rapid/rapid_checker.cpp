@@ -65,15 +65,16 @@ class Checker {
     return std::nullopt;
   }
 
-  bool routineExists(const std::string& name) const {
+  // The routine `name` visible from this module (its own first, then global ones), or nullptr.
+  const Routine* findRoutine(const std::string& name) const {
     const std::string n = lower(name);
     for (const auto& r : modules_[index_].routines)
-      if (lower(r.name) == n) return true;
+      if (lower(r.name) == n) return &r;
     for (std::size_t k = 0; k < modules_.size(); ++k)
       if (k != index_)
         for (const auto& r : modules_[k].routines)
-          if (!r.local && lower(r.name) == n) return true;
-    return false;
+          if (!r.local && lower(r.name) == n) return &r;
+    return nullptr;
   }
 
   static bool compatible(const std::string& actual, const std::string& wanted) {
@@ -236,7 +237,9 @@ class Checker {
   void call(const Statement& s, const std::map<std::string, std::string>& locals) {
     const auto it = instructions().find(lower(s.name));
     if (it == instructions().end()) {
-      if (!routineExists(s.name)) {
+      const Routine* r = findRoutine(s.name);
+      if (r && r->trap) fail(s.line, "'" + s.name + "' is a TRAP routine: it runs only through CONNECT, not by a call");
+      if (!r) {
         if (resolve(s.name, locals)) fail(s.line, "'" + s.name + "' is data, not a procedure");
         if (strict_) fail(s.line, "reference to unknown procedure '" + s.name + "'");
       }
@@ -252,6 +255,19 @@ class Checker {
         wanted = sig.optional.at(lower(a.name)).type;
       else
         continue;
+      if (wanted == "trap") {
+        const Routine* r = findRoutine(a.value->name);
+        if (r && !r->trap) fail(a.line, "CONNECT: '" + a.value->name + "' is a PROC, not a TRAP routine");
+        if (!r && strict_) fail(a.line, "CONNECT: unknown trap routine '" + a.value->name + "'");
+        continue;
+      }
+      if (wanted == "intnum") {
+        const auto sym = a.value->kind == Expr::Kind::Name ? resolve(a.value->name, locals) : std::nullopt;
+        if (a.value->kind != Expr::Kind::Name || (sym && sym->type != "intnum"))
+          fail(a.line, s.name + ": expected a VAR intnum");
+        if (!sym && strict_) fail(a.line, "reference to unknown data '" + a.value->name + "'");
+        continue;
+      }
       const std::string t = typeOf(*a.value, locals);
       if (wanted == "signaldo") {
         if (a.value->kind != Expr::Kind::Name) fail(a.line, s.name + ": expected a digital output signal");
@@ -343,7 +359,7 @@ void RapidProgram::link() const {
   int mains = 0;
   for (const auto& m : modules_)
     for (const auto& r : m.routines)
-      if (!r.local && lower(r.name) == "main") ++mains;
+      if (!r.local && !r.trap && lower(r.name) == "main") ++mains;
   if (mains == 0) throw RapidError("", 0, "no global PROC main() in the task (entry routine not found)");
   for (std::size_t k = 0; k < modules_.size(); ++k) checkModule(modules_, k, signals_, true);
 }

@@ -49,12 +49,12 @@ class Parser {
         next();
       }
       const Token& k = peek();
-      if (isKeyword(k, "PROC")) {
+      if (isKeyword(k, "PROC") || isKeyword(k, "TRAP")) {
         Routine r = routine(local);
         claim(r.name, r.line);
         m.routines.push_back(std::move(r));
         seen_routine = true;
-      } else if (isKeyword(k, "FUNC") || isKeyword(k, "TRAP") || isKeyword(k, "RECORD") || isKeyword(k, "ALIAS")) {
+      } else if (isKeyword(k, "FUNC") || isKeyword(k, "RECORD") || isKeyword(k, "ALIAS")) {
         fail(k.line, upper(k.text) + " declarations are not supported by the emulator");
       } else if (isKeyword(k, "CONST") || isKeyword(k, "VAR") || isKeyword(k, "PERS")) {
         if (seen_routine) fail(k.line, "data declaration after a routine (declarations come first)");
@@ -63,7 +63,7 @@ class Parser {
         claim(d.name, d.line);
         m.data.push_back(std::move(d));
       } else {
-        fail(k.line, "expected a declaration, PROC or ENDMODULE, found '" + k.text + "'");
+        fail(k.line, "expected a declaration, PROC, TRAP or ENDMODULE, found '" + k.text + "'");
       }
     }
     if (peek().t != Token::T::End) fail(peek().line, "text after ENDMODULE");
@@ -129,7 +129,10 @@ class Parser {
     if (isPunct(peek(), "{")) fail(peek().line, "arrays are not supported by the emulator");
     if (acceptPunct(":=")) d.init = expression();
     expectPunct(";");
-    if (d.type == "triggdata") {
+    if (d.type == "intnum") {  // an interrupt identity: only CONNECT / IDelete give it a value
+      if (d.storage != DataDecl::Storage::Var) fail(d.line, "intnum '" + d.name + "' must be declared VAR");
+      if (d.init) fail(d.line, "intnum '" + d.name + "' cannot have an initial value");
+    } else if (d.type == "triggdata") {
       if (d.storage != DataDecl::Storage::Var) fail(d.line, "triggdata '" + d.name + "' must be declared VAR");
       if (d.init) fail(d.line, "triggdata '" + d.name + "' cannot have an initial value");
     } else if (!d.init && d.storage != DataDecl::Storage::Var) {
@@ -143,16 +146,21 @@ class Parser {
     Routine r;
     r.local = local;
     r.line = peek().line;
-    expectKeyword("PROC");
+    // TRAP <name> ... ENDTRAP: an interrupt routine, no parameter list (CONNECT ... WITH).
+    r.trap = acceptKeyword("TRAP");
+    if (!r.trap) expectKeyword("PROC");
     r.name = identifier("routine name");
-    expectPunct("(");
-    if (!isPunct(peek(), ")")) fail(peek().line, "routine parameters are not supported by the emulator");
-    expectPunct(")");
-    r.body = statements({"ENDPROC"});
+    if (!r.trap) {
+      expectPunct("(");
+      if (!isPunct(peek(), ")")) fail(peek().line, "routine parameters are not supported by the emulator");
+      expectPunct(")");
+    }
+    const char* end = r.trap ? "ENDTRAP" : "ENDPROC";
+    r.body = statements({end});
     if (isKeyword(peek(), "ERROR") || isKeyword(peek(), "UNDO") || isKeyword(peek(), "BACKWARD"))
       fail(peek().line, "ERROR / UNDO / BACKWARD handlers are not supported by the emulator");
     r.end_line = peek().line;
-    expectKeyword("ENDPROC");
+    expectKeyword(end);
     return r;
   }
 
@@ -213,6 +221,23 @@ class Parser {
     if (kw == "RETURN") {
       s.kind = Statement::Kind::Return;
       if (!isPunct(peek(), ";")) fail(peek().line, "RETURN with a value is only allowed in functions");
+      expectPunct(";");
+      return s;
+    }
+    if (kw == "CONNECT") {  // CONNECT <intnum VAR> WITH <trap routine>;
+      s.kind = Statement::Kind::Call;
+      s.name = "CONNECT";
+      for (int k = 0; k < 2; ++k) {
+        if (k == 1) expectKeyword("WITH");
+        Argument a;
+        a.line = peek().line;
+        auto e = std::make_shared<Expr>();
+        e->kind = Expr::Kind::Name;
+        e->line = a.line;
+        e->name = identifier(k == 0 ? "interrupt number (intnum)" : "trap routine name");
+        a.value = e;
+        s.args.push_back(std::move(a));
+      }
       expectPunct(";");
       return s;
     }

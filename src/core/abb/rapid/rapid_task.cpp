@@ -27,6 +27,8 @@ void RapidTask::resetProgramPointer(const RapidProgram& program) {
   queue_.clear();
   program_done_ = false;
   stop_requested_ = false;
+  clearInterrupts();
+  started_once_ = false;
   acc_factor_ = 1.0;
   vel_override_ = 1.0;
   vel_max_ = 1e9;
@@ -42,7 +44,7 @@ void RapidTask::resetProgramPointer(const RapidProgram& program) {
                    Value::ofString(""), Value::ofNum(0),      Value::ofBool(false)};
       } else if (d.init) {
         v = eval(*d.init);
-      } else if (d.type == "num") {
+      } else if (d.type == "num" || d.type == "intnum") {
         v = Value::ofNum(0);
       } else if (d.type == "bool") {
         v = Value::ofBool(false);
@@ -63,6 +65,7 @@ void RapidTask::resetProgramPointer(const RapidProgram& program) {
     }
   }
   frames_ready_ = true;
+  runEvent("RESET");
 }
 
 void RapidTask::clearProgramPointer() {
@@ -72,11 +75,18 @@ void RapidTask::clearProgramPointer() {
   program_done_ = false;
   stop_requested_ = false;
   state_ = State::Stopped;
+  clearInterrupts();
+  modules_.clear();  // its event routines went with the program
+  module_data_.clear();
 }
 
 void RapidTask::start() {
   if (!frames_ready_) throw std::logic_error("no program pointer: reset it to main first");
   stop_requested_ = false;
+  if (state_ != State::Running) {
+    runEvent(started_once_ ? "RESTART" : "START");
+    started_once_ = true;
+  }
   state_ = State::Running;
 }
 
@@ -87,7 +97,13 @@ void RapidTask::stop() {
 void RapidTask::emergencyStop() {
   if (!queue_.empty()) queue_.front()->v = 0;
   stop_requested_ = false;
+  const bool was_running = state_ == State::Running;
   state_ = State::Stopped;
+  // Outputs keep their values (as on the IRC5) unless the QSTOP event routine changes them.
+  if (was_running) runEvent("QSTOP");
+  if (outputs_off_on_stop_)
+    for (auto& [name, v] : outputs_)
+      if (v != 0) setOutputEvent(name, 0);
 }
 
 int RapidTask::output(const std::string& signal) const {
@@ -108,10 +124,24 @@ bool RapidTask::setOutput(const std::string& signal, int value) {
 
 void RapidTask::setOutputEvent(const std::string& signal, int value) {
   std::string canonical = signal;
+  int old = value;
   for (auto& [name, v] : outputs_) {
     if (lower(name) == lower(signal)) {
+      old = v;
       v = value;
       canonical = name;
+    }
+  }
+  if (old != value && state_ == State::Running) {  // ISignalDO: queued, serviced in the next cycle
+    for (auto it = signal_interrupts_.begin(); it != signal_interrupts_.end();) {
+      if (it->signal == canonical && (it->trigger == 2 || it->trigger == value)) {
+        pending_interrupts_.push_back(it->intno);
+        if (it->single) {
+          it = signal_interrupts_.erase(it);
+          continue;
+        }
+      }
+      ++it;
     }
   }
   if (on_io) {
@@ -142,15 +172,14 @@ int RapidTask::pointerLine() const {
 
 void RapidTask::fail(int line, const std::string& reason) {
   const std::string module = pointerModule();
-  // An execution error stops motion at once, switches every output off (process safety:
-  // the laser never stays on after a fault) and needs a new program pointer.
+  // An execution error stops motion at once and needs a new program pointer. The outputs keep
+  // their values, as on the IRC5: only the STOP event routine (step()) switches them off.
   queue_.clear();
   state_ = State::Stopped;
   stop_requested_ = false;
   frames_ready_ = false;
   frames_.clear();
-  for (auto& [name, v] : outputs_)
-    if (v != 0) setOutputEvent(name, 0);
+  clearInterrupts();
   if (on_error) on_error(line, module, reason);
 }
 
@@ -248,16 +277,23 @@ void RapidTask::step(double dt) {
   // Process in small slices so that events inside dt land at the right time and position.
   while (time_ < t_end - 1e-12) {
     const double h = std::min(0.004, t_end - time_);
+    const bool was_running = state_ == State::Running;
     if (state_ == State::Running) {
       try {
-        prefetch();
+        serviceInterrupts();
+        if (state_ == State::Running) prefetch();
       } catch (const RapidError& e) {
         fail(e.line(), e.reason());
       }
     }
-    if (state_ == State::Running) {
+    if (state_ == State::Running && halted_ && stop_requested_) {  // StopMove: already standing
+      state_ = State::Stopped;
+      stop_requested_ = false;
+    }
+    if (state_ == State::Running && !halted_) {
       advanceMotion(h);
     }
+    if (was_running && state_ == State::Stopped) afterStopped();
     time_ += h;
     if (state_ == State::Running && program_done_ && queue_.empty()) {
       state_ = State::Stopped;
@@ -290,21 +326,7 @@ bool RapidTask::prefetch() {
     }
     Frame& f = frames_.back();
     if (f.pc >= f.body->size()) {
-      if (f.loop) {
-        const Statement& ls = *f.loop;
-        if (ls.kind == Statement::Kind::For) {
-          f.loop_value += f.loop_step;
-          if ((f.loop_step > 0 && f.loop_value <= f.loop_to + 1e-9) ||
-              (f.loop_step < 0 && f.loop_value >= f.loop_to - 1e-9)) {
-            f.pc = 0;
-            continue;
-          }
-        } else if (eval(*ls.condition).boolean) {
-          f.pc = 0;
-          continue;
-        }
-      }
-      frames_.pop_back();
+      if (!endOfBlock(f)) frames_.pop_back();
       continue;
     }
     const Statement& s = (*f.body)[f.pc++];
@@ -368,6 +390,22 @@ bool RapidTask::executeStatement(const Statement& s) {
       if (lower(a.name) == name) return &a;
     return nullptr;
   };
+  if (interruptStatement(n, s)) return true;
+  if (instant_ && (n == "movel" || n == "movej" || n == "moveabsj" || n == "triggl" || n == "triggj" ||
+                   n == "waittime" || n == "stop")) {
+    throw RapidError("", s.line, s.name + " is not allowed in a TRAP or an event routine (emulator)");
+  }
+  if (instant_ && (n == "setdo" || n == "set" || n == "reset")) {  // at once, not with the path
+    const int value = n == "set" ? 1 : n == "reset" ? 0 : static_cast<int>(eval(positional(1)).num);
+    if (value != 0 && value != 1) throw RapidError("", s.line, "digital output value must be 0 or 1");
+    if (optional("sdelay")) throw RapidError("", s.line, "\\SDelay in a TRAP is not supported by the emulator");
+    setOutputEvent(positional(0).name, value);
+    return true;
+  }
+  if (n == "exit" && instant_) {
+    exit_requested_ = true;
+    return false;
+  }
   if (n == "movel" || n == "movej" || n == "moveabsj" || n == "triggl" || n == "triggj") {
     queueMove(s);
     return true;
@@ -459,7 +497,7 @@ bool RapidTask::executeStatement(const Statement& s) {
   if (!target) {
     for (std::size_t k = 0; k < modules_.size() && !target; ++k)
       for (const auto& r : modules_[k].routines)
-        if (!r.local && lower(r.name) == n) {
+        if (!r.local && !r.trap && lower(r.name) == n) {
           target = &r;
           target_mod = k;
         }

@@ -26,12 +26,12 @@ const std::map<std::string, std::vector<std::string>>& recordTypes() {
 }
 
 bool isKnownType(const std::string& t) {
-  return t == "num" || t == "bool" || t == "string" || t == "triggdata" || recordTypes().count(t);
+  return t == "num" || t == "bool" || t == "string" || t == "triggdata" || t == "intnum" || recordTypes().count(t);
 }
 
 // Empty string if `v` has type `type`, else the reason.
 std::string shapeError(const Value& v, const std::string& type) {
-  if (type == "num") return v.kind == Value::Kind::Num ? "" : "expected a num";
+  if (type == "num" || type == "intnum") return v.kind == Value::Kind::Num ? "" : "expected a num";
   if (type == "bool") return v.kind == Value::Kind::Bool ? "" : "expected a bool";
   if (type == "string") return v.kind == Value::Kind::String ? "" : "expected a string";
   const auto it = recordTypes().find(type);
@@ -77,6 +77,15 @@ const std::map<std::string, Signature>& instructions() {
     m["tperase"] = {{}, {}};
     m["stop"] = {{}, {{"noregain", {""}}, {"allmovetasks", {""}}}};
     m["exit"] = {{}, {}};
+    // Interrupts (CONNECT is parsed on its own: CONNECT <intnum> WITH <trap>).
+    m["connect"] = {{"intnum", "trap"}, {}};
+    m["idelete"] = {{"intnum"}, {}};
+    m["itimer"] = {{"num", "intnum"}, {{"single", {""}}, {"singlesafe", {""}}}};
+    m["isignaldo"] = {{"signaldo", "num", "intnum"}, {{"single", {""}}, {"singlesafe", {""}}}};
+    m["stopmove"] = {{}, {{"quick", {""}}, {"allmotiontasks", {""}}}};
+    m["startmove"] = {{}, {{"allmotiontasks", {""}}}};
+    m["errwrite"] = {{"string", "string"},
+                     {{"w", {""}}, {"i", {""}}, {"rl2", {"string"}}, {"rl3", {"string"}}, {"rl4", {"string"}}}};
     return m;
   }();
   return sig;

@@ -59,6 +59,7 @@ std::vector<RapidModule> generateRapidPrintProgram(const ToolPath& path, const R
   prog.off_lag = options.laser_off_lag;
   prog.off_outputs.push_back(options.laser_output);
   prog.off_outputs.insert(prog.off_outputs.end(), options.process_outputs.begin(), options.process_outputs.end());
+  validateInterlock(options, prog.off_outputs);
   prog.process_outputs = options.process_outputs;
   prog.settle_time = options.process_settle_time;
   prog.fine_point_switching = fine_points;
@@ -148,6 +149,7 @@ std::vector<RapidModule> generateRapidScanProgram(const std::vector<ScanPass>& p
   prog.trig_on = "trScanOn";
   prog.trig_off = "trScanOff";
   prog.off_outputs = {options.laser_output, options.scan_trigger_output};
+  validateInterlock(options, prog.off_outputs);
   prog.speeds.emplace_back(kTravelSpeedName, options.travel_speed);
   prog.speeds.emplace_back("vLaamScan", options.scan_speed);
   double length = 0.0;

@@ -91,6 +91,7 @@ std::vector<RapidModule> emit(Program& prog) {
       text += "  PERS tooldata " + o.tool.name + ":=" + toolText(o.tool) + ";\n";
       appendComment(text, "  ", "Work object on the positioner (ufprog FALSE: coordinated with ufmec).", "header");
       text += "  PERS wobjdata " + o.wobj.name + ":=" + wobjText(o.wobj) + ";\n";
+      text += interlockData(prog);
     }
     for (const auto& s : ordered) {
       text += "  LOCAL CONST speeddata " + s + ":=" + speedText(speed_value[s]) + ";\n";
@@ -111,6 +112,7 @@ std::vector<RapidModule> emit(Program& prog) {
       text += "\n  PROC main()\n";
       appendComment(text, "    ", "Outputs off before any motion: a restart never begins with the laser on.", "main");
       for (const auto& s : prog.off_outputs) text += "    SetDO " + s + ", 0;\n";
+      text += interlockSetup(prog);
       const std::string conf = o.conf_monitoring ? "\\On" : "\\Off";
       text += "    ConfJ " + conf + ";\n";
       text += "    ConfL " + conf + ";\n";
@@ -133,6 +135,7 @@ std::vector<RapidModule> emit(Program& prog) {
         for (const auto& c : g.calls) text += "    " + c + ";\n";
         text += "  ENDPROC\n";
       }
+      text += interlockRoutines(prog);
     }
 
     for (std::size_t r : plan.routines) {

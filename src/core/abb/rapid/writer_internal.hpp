@@ -26,6 +26,7 @@ constexpr double kMaxSettleTime = 3600.0;  // s
 constexpr const char* kApproachName = "pLaamApproach";
 constexpr const char* kRetractName = "pLaamRetract";
 constexpr const char* kTravelSpeedName = "vLaamTravel";
+constexpr const char* kEventRoutineName = "laamOutputsOff";  // docs/controller_setup.md: SYS / Event Routine
 
 // Throws std::invalid_argument("RAPID writer: " + message).
 [[noreturn]] void fail(const std::string& message);
@@ -124,8 +125,17 @@ struct Layout {
 // modules and checks that every name is unique. Throws std::invalid_argument.
 Layout planLayout(Program& prog);
 
-// --- emission (rapid_writer_emit.cpp) -------------------------------------------------------------
+// --- emission (rapid_writer_emit.cpp, rapid_writer_interlock.cpp) ---------------------------------
 std::vector<RapidModule> emit(Program& prog);
+// The interlock options are valid and its names are free; throws std::invalid_argument.
+void validateInterlock(const RapidCommonOptions& o, const std::vector<std::string>& program_outputs);
+// Outputs the interlock switches off: the program's own, then interlock_outputs (no repeats).
+std::vector<std::string> interlockOutputs(const Program& prog);
+// Declarations (module level), the set-up at the start of main, and the routines (event routine,
+// the heartbeat TRAPs) of the interlock; empty strings when options.interlock is false.
+std::string interlockData(const Program& prog);
+std::string interlockSetup(const Program& prog);
+std::string interlockRoutines(const Program& prog);
 
 }  // namespace writer
 }  // namespace rapid

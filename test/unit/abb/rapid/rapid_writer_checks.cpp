@@ -290,6 +290,9 @@ struct Interp {
     static const std::regex mv(R"(^(MoveL|MoveJ) (\w+), (\w+), (\w+), (\w+) \\WObj:=(\w+);$)");
     static const std::regex call(R"(^(\w+);$)");
     static const std::regex other(R"(^(ConfJ|ConfL) \\(On|Off);$|^WaitTime [0-9]+\.[0-9]{3};$)");
+    // The interlock's set-up in main (interrupts only; its TRAPs are checked by the interpreter).
+    static const std::regex interlock(
+        R"(^IDelete \w+;$|^CONNECT \w+ WITH \w+;$|^ISignalDO \w+, 2, \w+;$|^ITimer [0-9]+\.[0-9]{3}, \w+;$)");
     for (const auto& line : it->second.body) {
       std::smatch m;
       if (std::regex_match(line, m, setdo)) {
@@ -323,7 +326,7 @@ struct Interp {
       } else if (std::regex_match(line, m, call)) {
         ex.calls_per_routine[name]++;
         run(m[1], depth + 1);
-      } else if (std::regex_match(line, m, other)) {
+      } else if (std::regex_match(line, m, other) || std::regex_match(line, m, interlock)) {
         // no effect on the checked state
       } else {
         ex.errors.push_back("unknown instruction in " + name + ": " + line);

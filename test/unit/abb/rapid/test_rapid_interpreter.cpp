@@ -17,7 +17,7 @@ using laam::rapid::RapidError;
 using laam::rapid::RapidProgram;
 using laam::rapid::RapidTask;
 
-const std::vector<std::string> kSignals = {"doLaserOn", "doScanTrigger", "doPowderOn", "doGasOn"};
+const std::vector<std::string> kSignals = {"doLaserOn", "doScanTrigger", "doPowderOn", "doGasOn", "doLaamHeartbeat"};
 
 std::string readFixture(const std::string& name) {
   std::ifstream f(std::string(LAAM_TEST_FIXTURES_DIR) + "/rapid/" + name);
@@ -55,10 +55,12 @@ struct ProgramRun {
 };
 
 ProgramRun runProgram(const std::vector<std::string>& modules, double max_time = 120.0,
-                      const std::string& laser = "doLaserOn") {
+                      const std::string& laser = "doLaserOn", const std::string& stop_routine = "",
+                      bool heartbeat = false) {
   RapidProgram program(kSignals);
   for (const auto& m : modules) program.loadModule(m, "", false);
   RapidTask task(laam::rapid::MotionConfig{}, kSignals);
+  if (!stop_routine.empty()) task.setEventRoutine("STOP", stop_routine);
   ProgramRun run;
   task.on_io = [&](const laam::rapid::IoEvent& e) { run.events.push_back(e); };
   task.on_error = [&](int line, const std::string& module, const std::string& reason) {
@@ -68,7 +70,10 @@ ProgramRun runProgram(const std::vector<std::string>& modules, double max_time =
   task.resetProgramPointer(program);
   task.start();
   Eigen::Vector3d last = task.tcpInWobj().translation();
+  int cycle = 0;
   while (task.state() == RapidTask::State::Running && task.time() < max_time) {
+    // A live PC for the interlock: doLaamHeartbeat toggled every 0.1 s.
+    if (heartbeat && cycle++ % 25 == 0) task.setOutput("doLaamHeartbeat", (cycle / 25) % 2);
     task.step(0.004);
     const Eigen::Vector3d p = task.tcpInWobj().translation();
     run.samples.push_back({task.time(), p, task.output(laser), (p - last).norm() / 0.004});
@@ -233,7 +238,8 @@ TEST(RapidInterpreter, LaserOnExactlyAlongLaserOnSegments) {
   const laam::ToolPath path = squarePath();
   std::vector<std::string> texts;
   for (const auto& m : laam::generateRapidPrintProgram(path)) texts.push_back(m.text);
-  const ProgramRun run = runProgram(texts);
+  // The default program, interlock included, with a live heartbeat: it must not trip.
+  const ProgramRun run = runProgram(texts, 120.0, "doLaserOn", "", /*heartbeat=*/true);
   ASSERT_TRUE(run.errors.empty()) << run.errors.front();
   ASSERT_TRUE(run.ended);
   // Every sample with the laser on lies on a laser-on segment (0.2 mm).
@@ -330,18 +336,24 @@ TEST(RapidInterpreter, TriggEquipLeadsByTheLag) {
   EXPECT_EQ(laser[1].value, 0);
 }
 
-TEST(RapidInterpreter, UnreachableTargetStopsWithErrorAndLaserOff) {
-  const ProgramRun run = runProgram(
-      {wrap("    MoveJ p1, v100, fine, tT \\WObj:=wT;\n"
-            "    SetDO doLaserOn, 1;\n"
-            "    MoveL p2, v100, fine, tT \\WObj:=wT;\n"
-            "    MoveL pFar, v100, fine, tT \\WObj:=wT;\n",
-            "  CONST robtarget pFar:=[[3000,0,50],[0,0,1,0],[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];\n")});
-  ASSERT_EQ(run.errors.size(), 1u);
-  EXPECT_NE(run.errors[0].find("outside reach"), std::string::npos) << run.errors[0];
-  EXPECT_NE(run.errors[0].find(":14:"), std::string::npos) << run.errors[0];
-  EXPECT_FALSE(run.ended);
-  EXPECT_EQ(run.samples.back().laser, 0);
+// An execution error stops the program; the IRC5 keeps the outputs as they are (the laser stays
+// on) unless a STOP event routine switches them off.
+TEST(RapidInterpreter, UnreachableTargetStopsWithErrorOutputsOffOnlyByTheEventRoutine) {
+  const std::string program = wrap(
+      "    MoveJ p1, v100, fine, tT \\WObj:=wT;\n"
+      "    SetDO doLaserOn, 1;\n"
+      "    MoveL p2, v100, fine, tT \\WObj:=wT;\n"
+      "    MoveL pFar, v100, fine, tT \\WObj:=wT;\n",
+      "  CONST robtarget pFar:=[[3000,0,50],[0,0,1,0],[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];\n");
+  const std::string events = "MODULE EV\n  PROC evOff()\n    SetDO doLaserOn, 0;\n  ENDPROC\nENDMODULE\n";
+  for (bool registered : {false, true}) {
+    const ProgramRun run = runProgram({program, events}, 120.0, "doLaserOn", registered ? "evOff" : "");
+    ASSERT_EQ(run.errors.size(), 1u);
+    EXPECT_NE(run.errors[0].find("outside reach"), std::string::npos) << run.errors[0];
+    EXPECT_NE(run.errors[0].find(":14:"), std::string::npos) << run.errors[0];
+    EXPECT_FALSE(run.ended);
+    EXPECT_EQ(run.samples.back().laser, registered ? 0 : 1) << "STOP event routine registered: " << registered;
+  }
 }
 
 TEST(RapidInterpreter, WaitTimeAndStopStart) {

@@ -23,15 +23,21 @@ using namespace rapid_writer_test;
 
 // --- golden files ---------------------------------------------------------------------------------
 
+// The interlock (own golden file below) is left out of these, so that the emulator's and the
+// interpreter's tests can run them without a PC heartbeat.
 TEST(RapidWriterGolden, TwoTracksDefaultOptions) {
-  const auto modules = laam::generateRapidPrintProgram(twoTrackPath());
+  laam::RapidPrintOptions o;
+  o.interlock = false;
+  const auto modules = laam::generateRapidPrintProgram(twoTrackPath(), o);
   ASSERT_EQ(modules.size(), 1u);
   EXPECT_EQ(modules[0].name, "LAAM_PRINT");
   expectGolden("print_two_tracks.mod", modules[0].text);
 }
 
 TEST(RapidWriterGolden, OptionsSplitOverModules) {
-  const auto modules = laam::generateRapidPrintProgram(optionsPath(), optionsVariant());
+  laam::RapidPrintOptions o = optionsVariant();
+  o.interlock = false;
+  const auto modules = laam::generateRapidPrintProgram(optionsPath(), o);
   ASSERT_EQ(modules.size(), 2u);
   EXPECT_EQ(modules[0].name, "LAAM_OPT");
   EXPECT_EQ(modules[1].name, "LAAM_OPT_M002");
@@ -41,10 +47,19 @@ TEST(RapidWriterGolden, OptionsSplitOverModules) {
 
 TEST(RapidWriterGolden, ScanTwoPasses) {
   std::vector<laam::ScanPass> passes{{{0.0, -0.01, 0.1}, {0.03, -0.01, 0.1}}, {{0.03, 0.01, 0.1}, {0.0, 0.01, 0.1}}};
-  const auto modules = laam::generateRapidScanProgram(passes);
+  laam::RapidScanOptions o;
+  o.interlock = false;
+  const auto modules = laam::generateRapidScanProgram(passes, o);
   ASSERT_EQ(modules.size(), 1u);
   EXPECT_EQ(modules[0].name, "LAAM_SCAN");
   expectGolden("scan_two_passes.mod", modules[0].text);
+}
+
+// The default: the event routine and the PC heartbeat watchdog (docs/controller_setup.md).
+TEST(RapidWriterGolden, TwoTracksWithInterlock) {
+  const auto modules = laam::generateRapidPrintProgram(twoTrackPath());
+  ASSERT_EQ(modules.size(), 1u);
+  expectGolden("print_interlock.mod", modules[0].text);
 }
 
 // --- the rule checkers can fail -----------------------------------------------------------------
