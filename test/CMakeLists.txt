@@ -43,14 +43,17 @@ laam_add_gtest(test_core LIBS laam_core SOURCES
   unit/geometry/test_cloud_filter.cpp
   unit/geometry/test_dbscan.cpp
   unit/geometry/test_concave_hull.cpp
+  unit/geometry/test_scan_coverage.cpp
   unit/planner/test_reference_slice.cpp
   unit/planner/test_deposition_region.cpp
   unit/planner/test_zigzag.cpp
   unit/planner/test_line_segmentation.cpp
   unit/planner/test_toolpath_assembly.cpp
   unit/planner/test_correction_planner.cpp
+  unit/planner/test_rim_and_unmeasured.cpp
   unit/cell/test_build_cycle.cpp
   unit/cell/test_build_runner.cpp
+  unit/cell/test_fill_target.cpp
   unit/cell/test_build_goal.cpp
   unit/cell/test_build_progress.cpp
   unit/cell/test_scan_pass.cpp

@@ -6,7 +6,8 @@ set(LAAM_CORE_GEOMETRY
   geometry/cloud_filter.cpp
   geometry/dbscan.cpp
   geometry/concave_hull.cpp
-  geometry/section_query.cpp)
+  geometry/section_query.cpp
+  geometry/scan_coverage.cpp)
 set(LAAM_CORE_PLANNER
   planner/reference_slice.cpp
   planner/deposition_region.cpp

@@ -65,6 +65,15 @@ void fillReport(const laam::CorrectionPlan& plan, double cross_section_area, Def
   report.delta_h = plan.delta_h;
   report.layer_height = plan.layer_height;
   report.correct = plan.correct;
+  report.decision = plan.decision;
+  report.z_top = plan.z_top;
+  report.above_top = plan.above_top;
+  report.rim_band = plan.rim_band;
+  report.rim_points = plan.rim_points;
+  report.rim_deviation = plan.rim_deviation;
+  report.unmeasured_distance = plan.unmeasured_distance;
+  report.unmeasured_allowed = plan.unmeasured_allowed;
+  report.unmeasured_area = plan.unmeasured_area;
   report.correction_layers = plan.layers.size();
   for (const auto& l : plan.layers) {
     report.layer_z_ref.push_back(l.z_ref);
@@ -95,6 +104,15 @@ laam::CorrectionPlan fromReportMsg(const DefectReport& r, const ToolPath& path) 
   p.delta_h = r.delta_h;
   p.layer_height = r.layer_height;
   p.correct = r.correct;
+  p.decision = r.decision;
+  p.z_top = r.z_top;
+  p.above_top = r.above_top;
+  p.rim_band = r.rim_band;
+  p.rim_points = r.rim_points;
+  p.rim_deviation = r.rim_deviation;
+  p.unmeasured_distance = r.unmeasured_distance;
+  p.unmeasured_allowed = r.unmeasured_allowed;
+  p.unmeasured_area = r.unmeasured_area;
   for (std::size_t k = 0; k < r.correction_layers; ++k) {
     laam::LayerPlan l;
     l.index = static_cast<int>(k);
@@ -176,6 +194,9 @@ laam::PlannerParams toPlannerParams(const CorrectionPlannerConfig& c) {
   p.hull_core_only = c.hull_core_only;
   p.boundary_snap = c.boundary_snap;
   p.edge_margin = c.edge_margin;
+  p.top_fraction = c.top_fraction;
+  p.unmeasured_distance = c.unmeasured_distance;
+  p.allow_unmeasured = c.allow_unmeasured;
   p.zigzag.dx = c.zigzag_dx;
   p.zigzag.dy = c.zigzag_dy;
   p.zigzag.nl = c.zigzag_nl;

@@ -86,11 +86,18 @@ QString buildDoneText(const actionlib::SimpleClientGoalState& state, const laam_
 }
 
 QString planReportText(const laam_correction::DefectReport& r) {
-  return QString("plan for cycle %1: Δh %2 (h %3), %4, planned in %5 s")
-      .arg(r.cycle)
-      .arg(mmText(r.delta_h, 3), mmText(r.layer_height, 3),
-           r.correct ? QString("%1 correction layer(s)").arg(r.correction_layers) : QString("no correction needed"))
-      .arg(r.time_total, 0, 'f', 2);
+  QString text =
+      QString("plan for cycle %1: Δh %2 (h %3), %4, planned in %5 s")
+          .arg(r.cycle)
+          .arg(mmText(r.delta_h, 3), mmText(r.layer_height, 3),
+               r.correct ? QString("%1 correction layer(s)").arg(r.correction_layers) : QString("no correction needed"))
+          .arg(r.time_total, 0, 'f', 2);
+  if (r.rim_band > 0.0) text += QString("; rim deviation %1 (not in Δh)").arg(mmText(r.rim_deviation, 3));
+  if (r.unmeasured_area > 0.0)
+    text += QString("; unmeasured %1 mm² (laser %2 there)")
+                .arg(r.unmeasured_area * 1e6, 0, 'f', 1)
+                .arg(r.unmeasured_allowed ? "allowed" : "off");
+  return text;
 }
 
 QString goalSentText(const laam_correction::BuildPartGoal& goal) {

@@ -122,6 +122,10 @@ TEST(CorrectionPlannerConfig, DefaultsAreThePapersValues) {
   EXPECT_DOUBLE_EQ(c.travel_speed, p.travel_speed);
   EXPECT_DOUBLE_EQ(c.min_on_length, p.min_on_length);
   EXPECT_EQ(c.max_layers, p.max_layers);
+  EXPECT_DOUBLE_EQ(c.edge_margin, p.edge_margin);
+  EXPECT_DOUBLE_EQ(c.top_fraction, p.top_fraction);
+  EXPECT_DOUBLE_EQ(c.unmeasured_distance, p.unmeasured_distance);
+  EXPECT_EQ(c.allow_unmeasured, p.allow_unmeasured);
 }
 
 TEST_F(PlannerNode, ScanToPlanReconfigureAndBadScans) {

@@ -25,23 +25,38 @@ namespace laam {
 
 /// Every parameter of the correction planner (Fig. 7), SI units; defaults are the paper's / authors' values.
 struct PlannerParams {
-  FilterParams filter;            // voxel grid and outlier removal
-  DbscanParams dbscan;            // eps (m), min_pts
-  double hull_delta = 0.004;      // m, concave-hull tolerance delta (paper: 4 mm)
-  bool hull_core_only = false;    // hull from core points only (the authors' notebook) or core+border
-  double boundary_snap = 0.0008;  // m: bulge points this close to the cross-section boundary are
-                                  // extended onto it, so an edge bulge cuts a notch instead of
-                                  // leaving a sliver the scanner could not see; 0 disables
-  ZigzagParams zigzag;            // dx, dy (m), nl
-  double layer_height = 0.0005;   // m, h (Table 1: 0.5 mm)
-  double print_speed = 0.02;      // m/s (Table 1: 20 mm/s)
-  double travel_speed = 0.05;     // m/s, laser-off moves
-  double min_on_length = 0.001;   // m, shorter laser-on pieces are travelled with the laser off
-                                  // (half the 2 mm beam of Table 1); 0 keeps every piece
-  int max_layers = 40;            // refuse to plan more correction layers than this
-  double edge_margin = 0.0;       // m: points this close to the cross-section boundary are left
-                                  // out of z_min / z_max / delta h (a rolled-off edge is not a dent
-                                  // that deposition can fill); 0 = the paper's statistics
+  FilterParams filter;                 // voxel grid and outlier removal
+  DbscanParams dbscan;                 // eps (m), min_pts
+  double hull_delta = 0.004;           // m, concave-hull tolerance delta (paper: 4 mm)
+  bool hull_core_only = false;         // hull from core points only (the authors' notebook) or core+border
+  double boundary_snap = 0.0008;       // m: bulge points this close to the cross-section boundary are
+                                       // extended onto it, so an edge bulge cuts a notch instead of
+                                       // leaving a sliver the scanner could not see; 0 disables
+  ZigzagParams zigzag;                 // dx, dy (m), nl
+  double layer_height = 0.0005;        // m, h (Table 1: 0.5 mm)
+  double print_speed = 0.02;           // m/s (Table 1: 20 mm/s)
+  double travel_speed = 0.05;          // m/s, laser-off moves
+  double min_on_length = 0.001;        // m, shorter laser-on pieces are travelled with the laser off
+                                       // (half the 2 mm beam of Table 1); 0 keeps every piece
+  int max_layers = 40;                 // refuse to plan more correction layers than this
+  double edge_margin = 0.001;          // m, the rim band: points this close to any boundary of the
+                                       // section (outer wall and holes) are left out of z_min / z_max /
+                                       // delta h and the decision, and reported as rim deviation (a
+                                       // rolled-off or raised rim is the shape of the outermost bead, which
+                                       // no correction layer can reshape); the cell (config/cell.yaml)
+                                       // and the planner default: the beam radius (half the 2 mm bead of
+                                       // Table 1, the width of the outermost bead's rounded shoulder);
+                                       // 0 = the paper's statistics
+  double top_fraction = 0.002;         // dimensionless: the highest this fraction of the (rim-free) points
+                                       // does not set the fill top z_top (spatter, a stray bead: a blob of
+                                       // 0.2 % of the points, ~2 mm^2 of a 30 mm block at 0.3 mm voxels,
+                                       // is not filled up to); 0 = the paper (the highest point)
+  double unmeasured_distance = 0.001;  // m: a place of the section with no filtered scan point within
+                                       // this (xy) is unmeasured and the laser stays off there. 1 mm:
+                                       // the DBSCAN radius (0.8 mm) plus a margin, about 3 voxels of
+                                       // 0.3 mm, and half the 2 mm beam: a gap that wide is a missing
+                                       // measurement, not sparse sampling of a measured surface
+  bool allow_unmeasured = false;       // true: deposit over unmeasured places too (reported, warned)
   double max_top =
       std::numeric_limits<double>::infinity();  // m: never plan a layer whose
                                                 // top (z_ref) lies above this, e.g. the part's final height
@@ -119,18 +134,32 @@ struct StageTimes {
 /// The planner's result for one scan: statistics, delta h, the correction layers and their tool path.
 struct CorrectionPlan {
   FilterStats filter_stats;
-  std::size_t points_inside = 0;   // filtered points inside the cross-section
-  double z_min = 0.0;              // m, lowest filtered point inside the cross-section
-  double z_max = 0.0;              // m, highest
-  double z_mean = 0.0;             // m
-  double delta_h = 0.0;            // m, z_max - z_min
-  double layer_height = 0.0;       // m, h used
-  bool correct = false;            // delta_h > h
-  std::vector<LayerPlan> layers;   // K correction layers, bottom first
-  ToolPath toolpath;               // all layers in order
-  double volume_below_top = 0.0;   // m^3, material needed to bring the surface to z_max (estimate)
-  double volume_above_mean = 0.0;  // m^3, material above the mean height (estimate)
-  StageTimes times;                // wall time per stage, summed over layers
+  std::size_t points_inside = 0;             // filtered points inside the cross-section, rim band excluded
+  double z_min = 0.0;                        // m, lowest filtered point inside the cross-section (rim band excluded)
+  double z_max = 0.0;                        // m, highest
+  double z_mean = 0.0;                       // m
+  double z_top = 0.0;                        // m, fill top: the highest point once the top_fraction is left out
+  double delta_h = 0.0;                      // m, the delta h decided on: min(z_top, max_top) - z_min (a correction
+                                             // cannot act above max_top, the part's top)
+  double above_top = 0.0;                    // m, max(0, z_max - max_top): height a correction cannot fill to
+  double layer_height = 0.0;                 // m, h used
+  bool correct = false;                      // correction layers planned (delta_h > h; anchor_top: K > 0)
+  std::string decision;                      // one line: the decision and the numbers it was taken on
+  double rim_band = 0.0;                     // m, edge_margin used
+  std::size_t rim_points = 0;                // filtered points in the rim band
+  double rim_z_min = 0.0;                    // m, lowest point in the rim band (0 without rim points)
+  double rim_z_max = 0.0;                    // m, highest
+  double rim_deviation = 0.0;                // m, how far the rim leaves the interior's range: max(0, rim_z_max -
+                                             // z_max, z_min - rim_z_min)
+  double unmeasured_distance = 0.0;          // m, used
+  bool unmeasured_allowed = false;           // allow_unmeasured used
+  std::vector<PolygonWithHoles> unmeasured;  // places of the section without a scan point within it
+  double unmeasured_area = 0.0;              // m^2
+  std::vector<LayerPlan> layers;             // K correction layers, bottom first
+  ToolPath toolpath;                         // all layers in order
+  double volume_below_top = 0.0;             // m^3, material needed to bring the surface to z_max (estimate)
+  double volume_above_mean = 0.0;            // m^3, material above the mean height (estimate)
+  StageTimes times;                          // wall time per stage, summed over layers
   std::vector<std::string> warnings;
 };
 
@@ -148,9 +177,16 @@ std::vector<Ring> boundaryBand(const PolygonWithHoles& section, double width);
 /// Number of correction layers K for a peak-to-valley delta_h and layer height h.
 int correctionLayerCount(double delta_h, double layer_height);
 
-/// Plans one correction layer on an already filtered cloud (steps 2-8).
+/// Plans one correction layer on an already filtered cloud (steps 2-8). keep_off: areas left out
+/// of the region whatever the scan says (the unmeasured places), as bulges with their holes.
 LayerPlan planLayer(const Cloud& filtered, const PolygonWithHoles& cross_section, double z_ref, int index,
-                    const PlannerParams& params, StageTimes* times = nullptr);
+                    const PlannerParams& params, StageTimes* times = nullptr,
+                    const std::vector<PolygonWithHoles>& keep_off = {});
+
+/// The places of the section with no point of `filtered` within max_distance (m, xy), exact
+/// polygons clipped to the section (cells of max_distance / 4, conservative: see scan_coverage.hpp).
+std::vector<PolygonWithHoles> unmeasuredArea(const Cloud& filtered, const PolygonWithHoles& cross_section,
+                                             double max_distance);
 
 /// The whole pipeline. Throws PlanningError (empty cloud, no finite point, no point inside the
 /// cross-section, too many layers, grid not covering the region) and InvalidPolygon.

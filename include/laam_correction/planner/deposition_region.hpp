@@ -29,6 +29,10 @@ PolygonWithHoles normalised(const PolygonWithHoles& polygon);
 /// CCW and holes CW; its vertices are the exact result rounded to double.
 std::vector<PolygonWithHoles> depositionRegion(const PolygonWithHoles& cross_section, const std::vector<Ring>& hulls);
 
+/// The part of cross_section covered by the union of the rings (they may overlap, touch or
+/// reach outside it), exact CGAL Boolean operations; same conventions as depositionRegion.
+std::vector<PolygonWithHoles> coveredPart(const PolygonWithHoles& cross_section, const std::vector<Ring>& rings);
+
 /// A bulge whose hull encloses low areas: the hull minus its dents (hulls of the below-plane
 /// points it encloses; a raised rim around a low centre, as the saddle of an uncorrected block).
 struct BulgeShape {

@@ -135,6 +135,10 @@ nlohmann::json planRecordJson(const CorrectionPlan& plan, int cycle, double nomi
                       {"z_mean_m", plan.z_mean},
                       {"delta_h_m", plan.delta_h},
                       {"correct", plan.correct},
+                      {"decision", plan.decision},
+                      {"rim_band_m", plan.rim_band},
+                      {"rim_deviation_m", plan.rim_deviation},
+                      {"unmeasured_area_m2", plan.unmeasured_area},
                       {"correction_layers", plan.layers.size()},
                       {"time_total_s", plan.times.total},
                       {"warnings", plan.warnings}};

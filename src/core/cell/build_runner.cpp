@@ -1,5 +1,6 @@
 #include "laam_correction/cell/build_runner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -151,7 +152,7 @@ BuildOutcome runBuild(const BuildSpec& spec, CellBackend& cell, const BuildObser
         Cloud::Ptr again = cell.scan(cycle, "after correction");
         const SurfaceStats s = measureSurface(*again, section, pp.filter, pp.edge_margin);
         rec.height_after = s.mean;
-        rec.delta_h_after = s.max - s.min;
+        rec.delta_h_after = std::max(0.0, std::min(s.max, pp.max_top) - s.min);  // as the plan's delta h
         rec.peak_after = s.max;
         if (round < spec.correction_rounds) {
           if (cancelled()) return out;

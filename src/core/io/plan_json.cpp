@@ -66,6 +66,8 @@ json planToJson(const CorrectionPlan& plan, const PlannerParams& params, const P
                       {"laser_off_length", l.toolpath.laserOffLength()},
                       {"segments", segmentsJson(l.toolpath)}});
   }
+  json unmeasured = json::array();
+  for (const auto& p : plan.unmeasured) unmeasured.push_back(polygonJson(p));
   const auto& t = plan.times;
   return {
       {"format", "laam_correction/plan"},
@@ -89,6 +91,9 @@ json planToJson(const CorrectionPlan& plan, const PlannerParams& params, const P
         {"min_on_length", params.min_on_length},
         {"boundary_snap", params.boundary_snap},
         {"edge_margin", params.edge_margin},
+        {"top_fraction", params.top_fraction},
+        {"unmeasured_distance", params.unmeasured_distance},
+        {"allow_unmeasured", params.allow_unmeasured},
         {"max_layers", params.max_layers}}},
       {"cross_section", polygonJson(cross_section)},
       {"filter",
@@ -101,9 +106,23 @@ json planToJson(const CorrectionPlan& plan, const PlannerParams& params, const P
       {"z_min", plan.z_min},
       {"z_max", plan.z_max},
       {"z_mean", plan.z_mean},
+      {"z_top", plan.z_top},
       {"delta_h", plan.delta_h},
       {"layer_height", plan.layer_height},
       {"decision", plan.correct ? "correct" : "no_correction"},
+      {"decision_reason", plan.decision},
+      {"above_top", plan.above_top},
+      {"rim",
+       {{"band", plan.rim_band},
+        {"points", plan.rim_points},
+        {"z_min", plan.rim_z_min},
+        {"z_max", plan.rim_z_max},
+        {"deviation", plan.rim_deviation}}},
+      {"unmeasured",
+       {{"distance", plan.unmeasured_distance},
+        {"allowed", plan.unmeasured_allowed},
+        {"area", plan.unmeasured_area},
+        {"polygons", unmeasured}}},
       {"correction_layers", plan.layers.size()},
       {"volume_to_fill_to_top", plan.volume_below_top},
       {"volume_above_mean", plan.volume_above_mean},

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "laam_correction/geometry/scan_coverage.hpp"
 #include "laam_correction/geometry/section_query.hpp"
 #include "laam_correction/planner/deposition_region.hpp"
 #include "laam_correction/planner/line_segmentation.hpp"
@@ -92,6 +94,14 @@ void validateParams(const PlannerParams& p) {
   if (!(p.min_on_length >= 0.0)) throw PlanningError("minimum laser-on length (m) must be >= 0");
   if (!(p.end_trim >= 0.0) || !std::isfinite(p.end_trim)) throw PlanningError("end trim (m) must be >= 0");
   if (!(p.region_inset >= 0.0) || !std::isfinite(p.region_inset)) throw PlanningError("region inset (m) must be >= 0");
+  if (!(p.top_fraction >= 0.0 && p.top_fraction < 0.5)) throw PlanningError("top fraction must be in [0, 0.5)");
+  positive(p.unmeasured_distance, "unmeasured distance (m)");
+}
+
+std::string mm(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3f mm", v * 1e3);
+  return b;
 }
 
 }  // namespace
@@ -197,8 +207,18 @@ int correctionLayerCount(double delta_h, double layer_height) {
   return static_cast<int>(std::ceil(ratio * (1.0 - 1e-12))) - 1;
 }
 
+std::vector<PolygonWithHoles> unmeasuredArea(const Cloud& filtered, const PolygonWithHoles& cross_section,
+                                             double max_distance) {
+  Point2 lo = cross_section.outer.vertices.front(), hi = lo;
+  for (const auto& v : cross_section.outer.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  return coveredPart(cross_section, unmeasuredCells(filtered, lo, hi, max_distance));
+}
+
 LayerPlan planLayer(const Cloud& filtered, const PolygonWithHoles& cross_section, double z_ref, int index,
-                    const PlannerParams& params, StageTimes* times) {
+                    const PlannerParams& params, StageTimes* times, const std::vector<PolygonWithHoles>& keep_off) {
   StageTimes local;
   StageTimes& t = times ? *times : local;
   LayerPlan layer;
@@ -293,6 +313,7 @@ LayerPlan planLayer(const Cloud& filtered, const PolygonWithHoles& cross_section
   // The band along the walls is left out like a bulge (after the dents were assigned, so a band
   // never gives area back).
   for (Ring& r : boundaryBand(cross_section, params.region_inset)) shapes.push_back({std::move(r), {}});
+  for (const PolygonWithHoles& k : keep_off) shapes.push_back({k.outer, k.holes});
   layer.region = depositionRegion(cross_section, shapes);
   layer.region_area = area(layer.region);
   layer.hull_area = std::max(0.0, area(cross_section) - layer.region_area);
@@ -354,12 +375,21 @@ CorrectionPlan planCorrection(const Cloud& scan, const PolygonWithHoles& cross_s
     throw PlanningError("the scan has no finite point (all NaN or inf)");
   if (filtered->empty()) throw PlanningError("no point left after filtering");
 
+  // Delta h and the decision over the surface a correction can act on: the rim band along every
+  // boundary is left out and reported as rim deviation (issue 17.1, docs/algorithms.md).
   const SectionQuery inside(cross_section);
   double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin, zsum = 0.0;
+  double rim_lo = zmin, rim_hi = zmax;
   std::vector<double> inside_z;
+  plan.rim_band = params.edge_margin;
   for (const auto& p : filtered->points) {
     if (!inside.contains(p.x, p.y)) continue;
-    if (params.edge_margin > 0.0 && inside.boundaryDistance(p.x, p.y) < params.edge_margin) continue;
+    if (params.edge_margin > 0.0 && inside.boundaryDistance(p.x, p.y) < params.edge_margin) {
+      ++plan.rim_points;
+      rim_lo = std::min(rim_lo, static_cast<double>(p.z));
+      rim_hi = std::max(rim_hi, static_cast<double>(p.z));
+      continue;
+    }
     zmin = std::min(zmin, static_cast<double>(p.z));
     zmax = std::max(zmax, static_cast<double>(p.z));
     zsum += p.z;
@@ -367,11 +397,33 @@ CorrectionPlan planCorrection(const Cloud& scan, const PolygonWithHoles& cross_s
   }
   plan.points_inside = inside_z.size();
   if (inside_z.empty())
-    throw PlanningError("no scanned point lies inside the theoretical cross-section (wrong frame or unit?)");
+    throw PlanningError(plan.rim_points > 0
+                            ? "every scanned point inside the cross-section lies in the rim band (edge margin " +
+                                  mm(params.edge_margin) + ")"
+                            : "no scanned point lies inside the theoretical cross-section (wrong frame or unit?)");
   plan.z_min = zmin;
   plan.z_max = zmax;
   plan.z_mean = zsum / inside_z.size();
-  plan.delta_h = zmax - zmin;
+  if (plan.rim_points > 0) {
+    plan.rim_z_min = rim_lo;
+    plan.rim_z_max = rim_hi;
+    plan.rim_deviation = std::max({0.0, rim_hi - zmax, zmin - rim_lo});
+  }
+  // Material above max_top can only be machined off: the delta h decided on ends there.
+  plan.above_top = std::max(0.0, zmax - params.max_top);
+  {
+    // The fill top leaves out the highest top_fraction of the points: a spatter blob is no
+    // surface to fill up to (issue 17.2; the rule in docs/algorithms.md).
+    std::vector<double> z = inside_z;
+    const auto drop = static_cast<std::size_t>(std::floor(params.top_fraction * static_cast<double>(z.size())));
+    const auto nth = z.end() - 1 - static_cast<std::ptrdiff_t>(std::min(drop, z.size() - 1));
+    std::nth_element(z.begin(), nth, z.end());
+    plan.z_top = *nth;
+  }
+  plan.delta_h = std::max(0.0, std::min(plan.z_top, params.max_top) - zmin);
+  if (plan.above_top > 0.0)
+    plan.warnings.push_back("the surface rises " + mm(plan.above_top) + " above the top it may be filled to (" +
+                            mm(params.max_top) + "): deposition cannot correct that");
 
   // Volume estimates from the filtered points: each represents an equal share of the area.
   const double cell = area(cross_section) / inside_z.size();
@@ -380,21 +432,46 @@ CorrectionPlan planCorrection(const Cloud& scan, const PolygonWithHoles& cross_s
     plan.volume_above_mean += std::max(0.0, z - plan.z_mean) * cell;
   }
 
-  int k = correctionLayerCount(plan.delta_h, params.layer_height);
-  // Material above the nominal part can only be machined off: stop the planes at max_top.
-  const int k_cap = static_cast<int>(std::floor((params.max_top - zmin) / params.layer_height + 1e-9));
-  if (!params.anchor_top && std::isfinite(params.max_top) && k > std::max(0, k_cap)) {
-    plan.warnings.push_back("correction capped at the part's top: " + std::to_string(std::max(0, k_cap)) + " of " +
-                            std::to_string(k) + " layers planned");
-    k = std::max(0, k_cap);
+  // Unmeasured places (issue 13.5): found once, kept out of every layer's region unless allowed.
+  plan.unmeasured_distance = params.unmeasured_distance;
+  plan.unmeasured_allowed = params.allow_unmeasured;
+  const auto tu = Clock::now();
+  plan.unmeasured = unmeasuredArea(*filtered, cross_section, params.unmeasured_distance);
+  plan.times.region += seconds(tu, Clock::now());
+  plan.unmeasured_area = area(plan.unmeasured);
+  if (plan.unmeasured_area > 0.0) {
+    char b[200];
+    std::snprintf(b, sizeof b, "%.1f mm^2 (%.1f %%) of the section has no scan point within %s: laser %s there",
+                  plan.unmeasured_area * 1e6, 100.0 * plan.unmeasured_area / area(cross_section),
+                  mm(params.unmeasured_distance).c_str(),
+                  params.allow_unmeasured ? "ON (allowed explicitly)" : "kept off");
+    plan.warnings.push_back(b);
   }
-  plan.correct = plan.delta_h > params.layer_height;
+  const std::vector<PolygonWithHoles> no_keep_off;
+  const std::vector<PolygonWithHoles>& keep_off = params.allow_unmeasured ? no_keep_off : plan.unmeasured;
+
+  // With delta_h ending at max_top, K = ceil(delta_h / h) - 1 planes all lie at or below it.
+  int k = correctionLayerCount(plan.delta_h, params.layer_height);
   double base = zmin;  // z_ref(i) = base + (i + 1) h
+  std::ostringstream why;
+  why << "delta h " << mm(plan.delta_h) << (plan.delta_h > params.layer_height ? " > " : " <= ") << "h "
+      << mm(params.layer_height);
   if (params.anchor_top && std::isfinite(params.max_top)) {
     k = std::max(0, static_cast<int>(std::floor((params.max_top - zmin) / params.layer_height + 0.5)));
     base = params.max_top - k * params.layer_height;
-    plan.correct = k > 0;
+    why.str("");
+    why << "filled to the top " << mm(params.max_top) << " from z_min " << mm(zmin) << " (delta h " << mm(plan.delta_h)
+        << ", h " << mm(params.layer_height) << ")";
   }
+  plan.correct = k > 0;
+  why << ": "
+      << (k > 0 ? "correct, " + std::to_string(k) + " layer" + (k > 1 ? "s" : "") : std::string("no correction"));
+  if (plan.z_top < zmax)
+    why << "; fill top " << mm(plan.z_top) << " (highest point " << mm(zmax) << ", the top "
+        << params.top_fraction * 100.0 << " % of points left out)";
+  if (params.edge_margin > 0.0)
+    why << "; rim band " << mm(params.edge_margin) << " left out (rim deviation " << mm(plan.rim_deviation) << ")";
+  plan.decision = why.str();
   if (k > params.max_layers) {
     std::ostringstream m;
     m << "the surface needs " << k << " correction layers (delta h = " << plan.delta_h * 1e3
@@ -405,7 +482,7 @@ CorrectionPlan planCorrection(const Cloud& scan, const PolygonWithHoles& cross_s
     const double z_ref = base + (i + 1) * params.layer_height;
     PlannerParams lp = params;
     if (params.alternate_hatch && i % 2 == 1) std::swap(lp.zigzag.dx, lp.zigzag.dy);
-    LayerPlan layer = planLayer(*filtered, cross_section, z_ref, i, lp, &plan.times);
+    LayerPlan layer = planLayer(*filtered, cross_section, z_ref, i, lp, &plan.times, keep_off);
     if (layer.toolpath.segments.empty())
       plan.warnings.push_back("correction layer " + std::to_string(i) + " has no deposition region left");
     plan.toolpath.segments.insert(plan.toolpath.segments.end(), layer.toolpath.segments.begin(),

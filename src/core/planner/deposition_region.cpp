@@ -94,6 +94,20 @@ std::vector<EPolygon> usableRings(const std::vector<Ring>& rings) {
   }
   return out;
 }
+
+std::vector<PolygonWithHoles> toPolygons(const EPolygonSet& set) {
+  std::vector<EPwh> pieces;
+  set.polygons_with_holes(std::back_inserter(pieces));
+  std::vector<PolygonWithHoles> out;
+  out.reserve(pieces.size());
+  for (const EPwh& pwh : pieces) {
+    PolygonWithHoles p;
+    p.outer = fromCgal(pwh.outer_boundary());
+    for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h) p.holes.push_back(fromCgal(*h));
+    out.push_back(std::move(p));
+  }
+  return out;
+}
 }  // namespace
 
 std::vector<PolygonWithHoles> depositionRegion(const PolygonWithHoles& cross_section,
@@ -124,17 +138,17 @@ std::vector<PolygonWithHoles> depositionRegion(const PolygonWithHoles& cross_sec
     if (any_shaped) bulge_set.join(shaped);
     region.difference(bulge_set);
   }
-  std::vector<EPwh> pieces;
-  region.polygons_with_holes(std::back_inserter(pieces));
-  std::vector<PolygonWithHoles> out;
-  out.reserve(pieces.size());
-  for (const EPwh& pwh : pieces) {
-    PolygonWithHoles p;
-    p.outer = fromCgal(pwh.outer_boundary());
-    for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h) p.holes.push_back(fromCgal(*h));
-    out.push_back(std::move(p));
-  }
-  return out;
+  return toPolygons(region);
+}
+
+std::vector<PolygonWithHoles> coveredPart(const PolygonWithHoles& cross_section, const std::vector<Ring>& rings) {
+  validatePolygon(cross_section);
+  const std::vector<EPolygon> usable = usableRings(rings);
+  if (usable.empty()) return {};
+  EPolygonSet cover;
+  cover.join(usable.begin(), usable.end());
+  cover.intersection(EPolygonSet(toExact(cross_section)));
+  return toPolygons(cover);
 }
 
 }  // namespace laam

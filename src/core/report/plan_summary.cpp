@@ -13,6 +13,15 @@ std::string formatPlanSummary(const CorrectionPlan& plan) {
   s += formatText("delta h = %.3f mm (z %.3f .. %.3f mm), h = %.3f mm -> %s\n", plan.delta_h * 1e3, plan.z_min * 1e3,
                   plan.z_max * 1e3, plan.layer_height * 1e3,
                   plan.correct ? "correction required" : "no correction required");
+  if (!plan.decision.empty()) s += formatText("decision: %s\n", plan.decision.c_str());
+  if (plan.rim_band > 0.0)
+    s += formatText("rim band %.3f mm: %zu points, z %.3f .. %.3f mm, rim deviation %.3f mm (not in delta h)\n",
+                    plan.rim_band * 1e3, plan.rim_points, plan.rim_z_min * 1e3, plan.rim_z_max * 1e3,
+                    plan.rim_deviation * 1e3);
+  if (plan.unmeasured_area > 0.0)
+    s += formatText("unmeasured (no scan point within %.3f mm): %.1f mm^2, %zu polygon(s), laser %s there\n",
+                    plan.unmeasured_distance * 1e3, plan.unmeasured_area * 1e6, plan.unmeasured.size(),
+                    plan.unmeasured_allowed ? "allowed" : "off");
   for (const auto& l : plan.layers)
     s += formatText(
         "  layer %d: z_ref %.3f mm, %zu points above, %zu clusters, region %.1f mm^2, laser-on %.1f mm, laser-off %.1f "

@@ -82,6 +82,8 @@ BuildSpec blockSpec(bool correction) {
   // The fake's outermost cells next to a laser-off boundary line never get material: pits at
   // the rim that deposition cannot fill, left out of delta h as a real rolled edge would be.
   s.planner.edge_margin = 0.0005;
+  // The highest point as the top, like the peak-to-valley measured after a correction.
+  s.planner.top_fraction = 0.0;
   s.nominal.hatch_angles_rad = {0.0};
   return s;
 }
@@ -104,7 +106,9 @@ TEST(BuildRunner, OpenLoopDepositsTheNominalLayersAndScansEveryCycle) {
   // The saddle grows: 12 layers x 0.5 mm x 0.25 x (u^2+v^2 up to ~2) at the corners.
   EXPECT_GT(cell.peakToValley(), 0.0025);
   for (const auto& c : out.cycles) EXPECT_FALSE(c.corrected);
-  EXPECT_GT(out.cycles.back().delta_h, out.cycles.front().delta_h) << "open loop deteriorates";
+  // Peak-to-valley, not the delta h decided on: that one ends at the part's top.
+  const auto ptv = [](const CycleRecord& c) { return c.plan.z_max - c.plan.z_min; };
+  EXPECT_GT(ptv(out.cycles.back()), ptv(out.cycles.front())) << "open loop deteriorates";
 }
 
 TEST(BuildRunner, CorrectionKeepsTheSurfaceWithinALayerAndUpdatesTheLayerCount) {

@@ -17,6 +17,15 @@ namespace {
 
 const PolygonWithHoles kSection = makeRectangle(0, 0, 0.030, 0.030);
 
+// The paper's statistics: no rim band and the highest point as the top (the defaults leave 1 mm
+// along the boundary and the highest 0.2 % of the points out of delta h).
+PlannerParams paperStats() {
+  PlannerParams p;
+  p.edge_margin = 0.0;
+  p.top_fraction = 0.0;
+  return p;
+}
+
 // Checks every laser-on segment with the test's own geometry: sampled points lie inside the
 // layer's region and outside every hull.
 void expectLaserOnInsideRegion(const CorrectionPlan& plan) {
@@ -66,7 +75,7 @@ TEST(CorrectionPlanner, SaddleNeedsExactlyTwoLayersAndEndsFlat) {
   s.saddle = 0.0013;
   s.noise_sigma = 0.0;
   s.points_x = s.points_y = 150;
-  const CorrectionPlan plan = planCorrection(*syntheticSurface(s), kSection, PlannerParams{});
+  const CorrectionPlan plan = planCorrection(*syntheticSurface(s), kSection, paperStats());
   EXPECT_TRUE(plan.correct);
   EXPECT_GT(plan.delta_h, 0.0012);
   EXPECT_LT(plan.delta_h, 0.0013);
@@ -103,7 +112,7 @@ TEST(CorrectionPlanner, BulgeAtTheBoundaryCutsANotch) {
   s.noise_sigma = 0.0;
   s.points_x = s.points_y = 150;
   s.bumps = {{0.015, 0.0, 0.0012, 0.002}};
-  const CorrectionPlan plan = planCorrection(*syntheticSurface(s), kSection, PlannerParams{});
+  const CorrectionPlan plan = planCorrection(*syntheticSurface(s), kSection, paperStats());
   ASSERT_EQ(plan.layers.size(), 2u);
   for (const auto& l : plan.layers) {
     ASSERT_EQ(l.clusters.size(), 1u);
@@ -128,7 +137,7 @@ TEST(CorrectionPlanner, BulgeCrossingTheBoundaryAndADent) {
   s.noise_sigma = 0.0;
   s.points_x = s.points_y = 170;
   s.bumps = {{0.015, 0.0, 0.0015, 0.002}, {-0.004, -0.006, -0.0009, 0.003}};
-  const CorrectionPlan plan = planCorrection(*syntheticSurface(s), kSection, PlannerParams{});
+  const CorrectionPlan plan = planCorrection(*syntheticSurface(s), kSection, paperStats());
   ASSERT_TRUE(plan.correct);
   ASSERT_EQ(plan.layers.size(), 4u);  // delta h = 2.4 mm -> ceil(4.8) - 1
   // Layer 1: everything but the dent is above z_min + h, the dent alone is filled.
@@ -194,16 +203,19 @@ TEST(CorrectionPlanner, LayersStopAtTheMaximumTop) {
   s.saddle = 0.0013;
   s.noise_sigma = 0.0;
   s.points_x = s.points_y = 100;
-  PlannerParams p;
+  PlannerParams p = paperStats();
   p.max_top = 0.0006;  // only the first plane (z_min + 0.5 mm) lies below it
   const CorrectionPlan plan = planCorrection(*syntheticSurface(s), kSection, p);
   EXPECT_TRUE(plan.correct);
   EXPECT_EQ(plan.layers.size(), 1u);
+  EXPECT_NEAR(plan.delta_h, 0.0006 - plan.z_min, 1e-12) << "the delta h decided on ends at the top";
   ASSERT_EQ(plan.warnings.size(), 1u);
-  EXPECT_NE(plan.warnings[0].find("capped"), std::string::npos);
-  p.max_top = -1.0;  // below the surface: nothing to plan, but still a defect
+  EXPECT_NE(plan.warnings[0].find("above the top"), std::string::npos);
+  p.max_top = -1.0;  // below the surface: nothing a deposit can correct (was: correct, no layer)
   const CorrectionPlan none = planCorrection(*syntheticSurface(s), kSection, p);
-  EXPECT_TRUE(none.correct);
+  EXPECT_FALSE(none.correct);
+  EXPECT_EQ(none.delta_h, 0.0);
+  EXPECT_GT(none.above_top, 1.0);
   EXPECT_TRUE(none.layers.empty());
 }
 
@@ -217,7 +229,7 @@ TEST(CorrectionPlanner, EdgeMarginLeavesARolledEdgeOutOfDeltaH) {
       const double edge = 0.015 - std::max(std::abs(x), std::abs(y));
       c.push_back(pcl::PointXYZ(x, y, edge < 0.0006 ? -0.001 * (1 - edge / 0.0006) : 0.0));
     }
-  PlannerParams p;
+  PlannerParams p = paperStats();
   p.filter.outlier_mean_k = 0;
   EXPECT_TRUE(planCorrection(c, kSection, p).correct);
   p.edge_margin = 0.001;

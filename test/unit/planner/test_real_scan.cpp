@@ -109,3 +109,59 @@ void runScan(const std::string& name, double sx, double sy) {
 TEST(RealScan, AuthorsBlock30Seg) { runScan("30_seg.xyz", 0.030, 0.030); }
 TEST(RealScan, Part22SegWithFittedRectangle) { runScan("22_seg.xyz", 0.0, 0.0); }
 TEST(RealScan, PartH1SegWithFittedRectangle) { runScan("H1_seg.xyz", 0.0, 0.0); }
+
+namespace {
+// Share of the first correction layer's laser-on length (sampled every 0.1 mm) with no point of
+// `cloud` within d in the plane; brute force, independent of the planner's grid.
+double blindShare(const LayerPlan& layer, const Cloud& cloud, double d) {
+  double total = 0.0, blind = 0.0;
+  for (const auto& s : layer.toolpath.segments) {
+    if (!s.laser_on) continue;
+    const double len = (s.end - s.start).norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(len / 0.0001)));
+    for (int i = 0; i < n; ++i) {
+      const Point2 p = (s.start + (i + 0.5) / n * (s.end - s.start)).head<2>();
+      double best2 = 1e9;
+      for (const auto& q : cloud.points)
+        best2 = std::min(best2, double(q.x - p.x()) * (q.x - p.x()) + double(q.y - p.y()) * (q.y - p.y()));
+      total += len / n;
+      if (best2 > d * d) blind += len / n;
+    }
+  }
+  return total > 0.0 ? blind / total : 0.0;
+}
+}  // namespace
+
+// Issue 13.5: the authors' round part given a 30 x 30 mm square section. Without the check most
+// of the first correction layer's laser-on length lies where the scan has no point within 1 mm
+// (the corners, off the part); with it none does, and the plan says so.
+TEST(RealScan, H1SegUnderA30mmSquareKeepsTheLaserOffUnmeasuredSurface) {
+  const std::string path = dataDir() + "/H1_seg.xyz";
+  if (!present(path)) {
+    if (inCi()) FAIL() << "real scan " << path << " is missing, and CI=true forbids skipping";
+    GTEST_SKIP() << "real scan " << path << " not found";
+  }
+  Cloud::Ptr cloud = levelCloud(*loadCloud(path));
+  const PolygonWithHoles square = makeRectangle(0, 0, 0.030, 0.030);
+  PlannerParams params;
+  const Cloud::Ptr filtered = filterCloud(*cloud, params.filter);
+  params.allow_unmeasured = true;  // the old behaviour
+  const CorrectionPlan blind = planCorrection(*cloud, square, params);
+  ASSERT_FALSE(blind.layers.empty());
+  const double before = blindShare(blind.layers.front(), *filtered, 0.001);
+  params.allow_unmeasured = false;  // the default
+  const CorrectionPlan plan = planCorrection(*cloud, square, params);
+  ASSERT_FALSE(plan.layers.empty());
+  const double after = blindShare(plan.layers.front(), *filtered, 0.001);
+  std::printf(
+      "H1_seg under a 30 mm square: %.1f %% of layer 1's laser-on length unmeasured before, %.1f %% after; "
+      "unmeasured area %.1f mm^2\n",
+      100 * before, 100 * after, plan.unmeasured_area * 1e6);
+  EXPECT_GT(before, 0.3);
+  EXPECT_EQ(after, 0.0);
+  EXPECT_GT(plan.unmeasured_area, 50e-6);
+  bool warned = false;
+  for (const auto& w : plan.warnings) warned |= w.find("kept off") != std::string::npos;
+  EXPECT_TRUE(warned);
+  EXPECT_GT(plan.layers.front().toolpath.laserOnLength(), 0.01) << "the measured part is still corrected";
+}

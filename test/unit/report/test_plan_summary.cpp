@@ -43,4 +43,18 @@ TEST(PlanSummary, LinesForPointsDeltaHLayersTimeAndWarnings) {
   p.warnings.clear();
   EXPECT_NE(formatPlanSummary(p).find("-> no correction required\n"), std::string::npos);
   EXPECT_NE(formatPlanSummary(p).find("(filter 50.0 ms, 0.0 ms per correction layer;"), std::string::npos);
+  // The decision, the rim band and the unmeasured area, when there are any.
+  p.decision = "delta h 0.300 mm <= h 0.500 mm: no correction";
+  p.rim_band = 0.001;
+  p.rim_points = 12;
+  p.rim_z_max = 0.0021;
+  p.rim_deviation = 0.0009;
+  p.unmeasured_distance = 0.001;
+  p.unmeasured_area = 151.6e-6;
+  const std::string t = formatPlanSummary(p);
+  EXPECT_NE(t.find("decision: delta h 0.300 mm <= h 0.500 mm: no correction\n"), std::string::npos) << t;
+  EXPECT_NE(t.find("rim deviation 0.900 mm (not in delta h)"), std::string::npos) << t;
+  EXPECT_NE(t.find("unmeasured (no scan point within 1.000 mm): 151.6 mm^2, 0 polygon(s), laser off there"),
+            std::string::npos)
+      << t;
 }

@@ -47,6 +47,15 @@ laam::CorrectionPlan samplePlan() {
   p.volume_above_mean = 0.4e-6;
   p.times = {0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.21};
   p.warnings = {"first", "second"};
+  p.z_top = 0.0090;
+  p.decision = "delta h 1.900 mm > h 0.500 mm: correct, 3 layers";
+  p.above_top = 0.0003;
+  p.rim_band = 0.001;
+  p.rim_points = 42;
+  p.rim_deviation = 0.0007;
+  p.unmeasured_distance = 0.001;
+  p.unmeasured_allowed = true;
+  p.unmeasured_area = 1.5e-4;
   return p;
 }
 
@@ -124,6 +133,15 @@ TEST(MsgConversions, PlanReportRoundTrip) {
   EXPECT_DOUBLE_EQ(back.delta_h, plan.delta_h);
   EXPECT_DOUBLE_EQ(back.layer_height, plan.layer_height);
   EXPECT_EQ(back.correct, plan.correct);
+  EXPECT_DOUBLE_EQ(back.z_top, plan.z_top);
+  EXPECT_EQ(back.decision, plan.decision);
+  EXPECT_DOUBLE_EQ(back.above_top, plan.above_top);
+  EXPECT_DOUBLE_EQ(back.rim_band, plan.rim_band);
+  EXPECT_EQ(back.rim_points, plan.rim_points);
+  EXPECT_DOUBLE_EQ(back.rim_deviation, plan.rim_deviation);
+  EXPECT_DOUBLE_EQ(back.unmeasured_distance, plan.unmeasured_distance);
+  EXPECT_EQ(back.unmeasured_allowed, plan.unmeasured_allowed);
+  EXPECT_DOUBLE_EQ(back.unmeasured_area, plan.unmeasured_area);
   ASSERT_EQ(back.layers.size(), plan.layers.size());
   for (std::size_t k = 0; k < plan.layers.size(); ++k) {
     EXPECT_EQ(back.layers[k].index, plan.layers[k].index);
@@ -191,6 +209,10 @@ TEST(MsgConversions, PlannerConfigDefaults) {
   EXPECT_EQ(p.max_layers, c.max_layers);
   EXPECT_EQ(p.track_stride, c.track_stride);
   EXPECT_EQ(p.alternate_hatch, c.alternate_hatch);
+  EXPECT_DOUBLE_EQ(p.edge_margin, c.edge_margin);
+  EXPECT_DOUBLE_EQ(p.top_fraction, c.top_fraction);
+  EXPECT_DOUBLE_EQ(p.unmeasured_distance, c.unmeasured_distance);
+  EXPECT_EQ(p.allow_unmeasured, c.allow_unmeasured);
 }
 
 TEST(PlanMarkers, ClearFirstThenSectionAndToolPath) {
