@@ -85,7 +85,9 @@ TEST(PlanCorrectionCli, MillimetreScanAndPolygonFile) {
   write(poly,
         R"({"unit": "mm", "outer": [[-15,-15],[15,-15],[15,15],[-15,15]], "holes": [[[-3,-3],[3,-3],[3,3],[-3,3]]]})");
   const std::string out = dir() + "/plan_mm.json";
-  const CliRun r = runCli("--scan " + mm + " --unit mm --polygon " + poly + " --out " + out);
+  // The paper's statistics (no rim band, the highest point as the top): the saddle's full 1.25 mm.
+  const CliRun r =
+      runCli("--scan " + mm + " --unit mm --polygon " + poly + " --edge-margin 0 --top-fraction 0 --out " + out);
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(out);
   const auto j = nlohmann::json::parse(in);
