@@ -45,6 +45,7 @@ struct RwsOptions {
   std::string mastership_domain = "rapid";  // "rapid" | "cfg" | "motion"; "" = all domains
   double connect_timeout = 2.0;             // s, TCP connect
   double request_timeout = 5.0;             // s, whole request (upload included)
+  std::size_t max_reply_bytes = 1 << 20;    // bytes; a longer reply is cut off and is an error
 };
 
 /// One raw exchange (for callers that need a resource this class has no method for).

@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include "laam_correction/geometry/geometry_types.hpp"  // kDeg
@@ -22,10 +23,15 @@ std::vector<double> degreesToRadians(const google::protobuf::RepeatedField<doubl
   std::vector<double> out;
   out.reserve(degrees.size());
   for (double d : degrees) {
-    if (!std::isfinite(d)) throw std::invalid_argument(std::string("EGM: non-finite ") + what);
+    if (!std::isfinite(d)) throw EgmDatagramError(EgmReject::NonFinite, std::string("EGM: non-finite ") + what);
     out.push_back(d * kDeg);
   }
   return out;
+}
+
+double finite(double v, const char* what) {
+  if (!std::isfinite(v)) throw EgmDatagramError(EgmReject::NonFinite, std::string("EGM: non-finite ") + what);
+  return v;
 }
 
 }  // namespace
@@ -33,11 +39,11 @@ std::vector<double> degreesToRadians(const google::protobuf::RepeatedField<doubl
 EgmState parseEgmRobot(const std::string& datagram) {
   abb::egm::EgmRobot robot;
   if (!robot.ParseFromString(datagram)) {
-    throw std::invalid_argument("EGM: datagram of " + std::to_string(datagram.size()) +
-                                " bytes is not an EgmRobot message");
+    throw EgmDatagramError(EgmReject::Malformed,
+                           "EGM: datagram of " + std::to_string(datagram.size()) + " bytes is not an EgmRobot message");
   }
   if (!robot.has_feedback() || !robot.feedback().has_joints()) {
-    throw std::invalid_argument("EGM: EgmRobot without feedBack.joints");
+    throw EgmDatagramError(EgmReject::Malformed, "EGM: EgmRobot without feedBack.joints");
   }
   EgmState s;
   if (robot.has_header()) {
@@ -45,40 +51,63 @@ EgmState parseEgmRobot(const std::string& datagram) {
     s.tm = robot.header().tm();
   }
   const auto& fb = robot.feedback();
-  s.joints = degreesToRadians(fb.joints().joints(), "robot joint");
-  if (s.joints.size() != 6) {
-    throw std::invalid_argument("EGM: feedBack.joints has " + std::to_string(s.joints.size()) + " values, expected 6");
+  // Counts first: a datagram with a million joints is refused before any is converted.
+  if (fb.joints().joints_size() != 6) {
+    throw EgmDatagramError(
+        EgmReject::JointCount,
+        "EGM: feedBack.joints has " + std::to_string(fb.joints().joints_size()) + " values, expected 6");
   }
+  if (fb.has_externaljoints() && fb.externaljoints().joints_size() > kMaxEgmExternalJoints) {
+    throw EgmDatagramError(EgmReject::JointCount, "EGM: feedBack.externalJoints has " +
+                                                      std::to_string(fb.externaljoints().joints_size()) +
+                                                      " values, at most " + std::to_string(kMaxEgmExternalJoints));
+  }
+  s.joints = degreesToRadians(fb.joints().joints(), "robot joint");
   if (fb.has_externaljoints()) {
     s.external_joints = degreesToRadians(fb.externaljoints().joints(), "external joint");
   }
   if (fb.has_time()) {
+    // The bridge turns this into a ros::Time (32-bit seconds, nanoseconds): refuse what it
+    // cannot hold here, where it is counted, not in the receiver thread.
+    const std::uint64_t sec = fb.time().sec(), usec = fb.time().usec();
+    if (usec >= 1000000u || sec > std::numeric_limits<std::uint32_t>::max())
+      throw EgmDatagramError(EgmReject::BadTime, "EGM: feedBack.time " + std::to_string(sec) + " s + " +
+                                                     std::to_string(usec) + " us is not a valid controller time");
     s.has_clock = true;
-    s.clock_sec = fb.time().sec();
-    s.clock_usec = static_cast<std::uint32_t>(fb.time().usec());
+    s.clock_sec = sec;
+    s.clock_usec = static_cast<std::uint32_t>(usec);
   }
   if (fb.has_cartesian() && fb.cartesian().has_pos()) {
     s.has_pose = true;
-    s.position[0] = fb.cartesian().pos().x() * 1e-3;
-    s.position[1] = fb.cartesian().pos().y() * 1e-3;
-    s.position[2] = fb.cartesian().pos().z() * 1e-3;
+    s.position[0] = finite(fb.cartesian().pos().x(), "position") * 1e-3;
+    s.position[1] = finite(fb.cartesian().pos().y(), "position") * 1e-3;
+    s.position[2] = finite(fb.cartesian().pos().z(), "position") * 1e-3;
     if (fb.cartesian().has_orient()) {
-      s.orientation[0] = fb.cartesian().orient().u0();
-      s.orientation[1] = fb.cartesian().orient().u1();
-      s.orientation[2] = fb.cartesian().orient().u2();
-      s.orientation[3] = fb.cartesian().orient().u3();
+      s.orientation[0] = finite(fb.cartesian().orient().u0(), "orientation");
+      s.orientation[1] = finite(fb.cartesian().orient().u1(), "orientation");
+      s.orientation[2] = finite(fb.cartesian().orient().u2(), "orientation");
+      s.orientation[3] = finite(fb.cartesian().orient().u3(), "orientation");
     }
   }
   s.motors_on = robot.has_motorstate() && robot.motorstate().state() == abb::egm::EgmMotorState::MOTORS_ON;
   s.rapid_running =
       robot.has_rapidexecstate() && robot.rapidexecstate().state() == abb::egm::EgmRapidCtrlExecState::RAPID_RUNNING;
   if (robot.has_testsignals())
-    for (double v : robot.testsignals().signals()) s.test_signals.push_back(v);
+    for (double v : robot.testsignals().signals()) s.test_signals.push_back(finite(v, "test signal"));
   return s;
 }
 
-EgmReceiver::EgmReceiver(int port, const std::string& bind_address) {
+EgmReceiver::EgmReceiver(int port, const std::string& bind_address, const EgmSource& source) {
   if (port < 0 || port > 65535) throw std::invalid_argument("EGM: port out of 0..65535");
+  if (source.port < 0 || source.port > 65535) throw std::invalid_argument("EGM: controller port out of 0..65535");
+  if (!source.address.empty()) {
+    in_addr a{};
+    if (::inet_pton(AF_INET, source.address.c_str(), &a) != 1)
+      throw std::invalid_argument("EGM: bad controller address '" + source.address + "' (an IPv4 address)");
+    filter_address_ = true;
+    source_address_ = a.s_addr;
+  }
+  source_port_ = source.port;
   fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (fd_ < 0) throw std::runtime_error(std::string("EGM: socket: ") + std::strerror(errno));
   const int yes = 1;
@@ -115,20 +144,56 @@ std::optional<EgmState> EgmReceiver::receive(double wait) {
     const int ready = ::poll(&p, 1, static_cast<int>(std::max<long long>(0, left.count())));
     if (ready < 0 && errno == EINTR) continue;
     if (ready <= 0) return std::nullopt;
-    const ssize_t n = ::recv(fd_, buffer, sizeof(buffer), 0);
+    sockaddr_in from{};
+    socklen_t from_len = sizeof(from);
+    const ssize_t n = ::recvfrom(fd_, buffer, sizeof(buffer), 0, reinterpret_cast<sockaddr*>(&from), &from_len);
     if (n < 0) {
       if (errno == EINTR || errno == EAGAIN) continue;
       throw std::runtime_error(std::string("EGM: recv: ") + std::strerror(errno));
     }
-    try {
-      EgmState s = parseEgmRobot(std::string(buffer, static_cast<std::size_t>(n)));
-      last_valid_ = std::chrono::steady_clock::now();
-      return s;
-    } catch (const std::invalid_argument& e) {
-      ++invalid_;
-      last_error_ = e.what();
+    const bool foreign = from.sin_family != AF_INET || (filter_address_ && from.sin_addr.s_addr != source_address_) ||
+                         (source_port_ != 0 && ntohs(from.sin_port) != source_port_);
+    if (foreign) {
+      // Dropped before decoding: it must not refresh streamAlive().
+      ++rejects_.foreign_sender;
+      char text[INET_ADDRSTRLEN] = "?";
+      ::inet_ntop(AF_INET, &from.sin_addr, text, sizeof(text));
+      last_error_ = "EGM: datagram from " + std::string(text) + ":" + std::to_string(ntohs(from.sin_port)) +
+                    " dropped: not the controller";
+    } else {
+      try {
+        EgmState s = parseEgmRobot(std::string(buffer, static_cast<std::size_t>(n)));
+        last_valid_ = std::chrono::steady_clock::now();
+        return s;
+      } catch (const EgmDatagramError& e) {
+        count(e.reason());
+        last_error_ = e.what();
+      } catch (const std::exception& e) {  // protobuf or allocation: still only this datagram
+        ++rejects_.malformed;
+        last_error_ = std::string("EGM: ") + e.what();
+      }
     }
     if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
+  }
+}
+
+void EgmReceiver::count(EgmReject reason) {
+  switch (reason) {
+    case EgmReject::Malformed:
+      ++rejects_.malformed;
+      break;
+    case EgmReject::JointCount:
+      ++rejects_.joint_count;
+      break;
+    case EgmReject::NonFinite:
+      ++rejects_.non_finite;
+      break;
+    case EgmReject::BadTime:
+      ++rejects_.bad_time;
+      break;
+    case EgmReject::ForeignSender:
+      ++rejects_.foreign_sender;
+      break;
   }
 }
 

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <nlohmann/json.hpp>
-#include <regex>
+#include <optional>
 #include <sstream>
 
 namespace laam {
@@ -19,9 +19,41 @@ struct CurlGlobal {
 };
 void ensureCurlGlobal() { static CurlGlobal global; }
 
-size_t appendToString(char* data, size_t size, size_t count, void* user) {
-  static_cast<std::string*>(user)->append(data, size * count);
-  return size * count;
+// The reply body, bounded: a controller (or anything on its port) answering with megabytes must
+// not grow the bridge's memory without limit. Returning less than given makes libcurl abort the
+// transfer (CURLE_WRITE_ERROR), which perform() turns into a clear RwsError.
+struct ReplySink {
+  std::string* body = nullptr;
+  std::size_t max = 0;
+  bool overflow = false;
+};
+
+size_t appendBounded(char* data, size_t size, size_t count, void* user) {
+  auto* sink = static_cast<ReplySink*>(user);
+  const size_t n = size * count;
+  if (sink->body->size() + n > sink->max) {
+    sink->overflow = true;
+    return 0;
+  }
+  sink->body->append(data, n);
+  return n;
+}
+
+// XHTML replies are read with find(), not std::regex: libstdc++'s regex recurses once per
+// character matched and overflows the stack on a long value, which a bad reply can hold.
+// The value of the index-th element with class="name" (the text up to the next tag).
+std::optional<std::string> xhtmlClassText(const std::string& body, const std::string& name, std::size_t index) {
+  const std::string key = "class=\"" + name + "\"";
+  std::size_t seen = 0;
+  for (std::size_t at = body.find(key); at != std::string::npos; at = body.find(key, at + key.size())) {
+    const std::size_t open = body.find('>', at + key.size());
+    if (open == std::string::npos) return std::nullopt;
+    if (body.find('<', at + key.size()) < open) continue;  // not inside one tag
+    const std::size_t close = body.find('<', open + 1);
+    if (close == std::string::npos) return std::nullopt;
+    if (seen++ == index) return body.substr(open + 1, close - open - 1);
+  }
+  return std::nullopt;
 }
 
 std::string trim(const std::string& s) {
@@ -42,9 +74,11 @@ void checkName(const std::string& what, const std::string& name, bool allow_slas
   }
 }
 
+// A field's value as text; an object or array where a value belongs is wrong content (empty:
+// "no such field"), and is never dumped (dump() recurses once per nesting level).
 std::string jsonValueText(const nlohmann::json& v) {
   if (v.is_string()) return v.get<std::string>();
-  if (v.is_null()) return {};
+  if (v.is_structured() || v.is_null()) return {};
   return v.dump();
 }
 
@@ -86,7 +120,7 @@ void RwsClient::configure() {
   curl_easy_setopt(curl, CURLOPT_NOSIGNAL, 1L);  // timeouts without SIGALRM (threads)
   curl_easy_setopt(curl, CURLOPT_CONNECTTIMEOUT_MS, static_cast<long>(options_.connect_timeout * 1000.0));
   curl_easy_setopt(curl, CURLOPT_TIMEOUT_MS, static_cast<long>(options_.request_timeout * 1000.0));
-  curl_easy_setopt(curl, CURLOPT_WRITEFUNCTION, appendToString);
+  curl_easy_setopt(curl, CURLOPT_WRITEFUNCTION, appendBounded);
   curl_easy_setopt(curl, CURLOPT_TCP_KEEPALIVE, 1L);
 }
 
@@ -121,10 +155,11 @@ RwsResponse RwsClient::perform(const std::string& method, const std::string& res
   CURL* curl = static_cast<CURL*>(curl_);
   const std::string url = "http://" + options_.host + ":" + std::to_string(options_.port) + resource;
   RwsResponse response;
+  ReplySink sink{&response.body, options_.max_reply_bytes, false};
   char error[CURL_ERROR_SIZE] = {0};
   curl_easy_setopt(curl, CURLOPT_URL, url.c_str());
   curl_easy_setopt(curl, CURLOPT_ERRORBUFFER, error);
-  curl_easy_setopt(curl, CURLOPT_WRITEDATA, &response.body);
+  curl_easy_setopt(curl, CURLOPT_WRITEDATA, &sink);
   struct curl_slist* headers = nullptr;
   // Reset the method state left by the previous request.
   curl_easy_setopt(curl, CURLOPT_CUSTOMREQUEST, nullptr);
@@ -151,6 +186,12 @@ RwsResponse RwsClient::perform(const std::string& method, const std::string& res
   curl_easy_setopt(curl, CURLOPT_HTTPHEADER, nullptr);
   curl_slist_free_all(headers);
   curl_easy_setopt(curl, CURLOPT_ERRORBUFFER, nullptr);
+  curl_easy_setopt(curl, CURLOPT_WRITEDATA, nullptr);
+  if (sink.overflow) {
+    // Status 0 like a lost link: the reply cannot be trusted, the connection is dropped.
+    throw RwsError(method, resource, 0,
+                   "reply longer than " + std::to_string(options_.max_reply_bytes) + " bytes, cut off");
+  }
   if (code != CURLE_OK) {
     throw RwsError(method, resource, 0, error[0] ? std::string(error) : curl_easy_strerror(code));
   }
@@ -180,12 +221,8 @@ std::string RwsClient::replyField(const std::string& body, const std::string& na
     return {};
   }
   // XHTML: <span class="name">value</span> (also li/div); the value has no markup inside.
-  const std::regex pattern("class=\"" + name + "\"[^>]*>([^<]*)<");
-  std::size_t seen = 0;
-  for (auto it = std::sregex_iterator(body.begin(), body.end(), pattern); it != std::sregex_iterator(); ++it) {
-    if (seen++ == index) return trim((*it)[1].str());
-  }
-  return {};
+  const auto text = xhtmlClassText(body, name, index);
+  return text ? trim(*text) : std::string();
 }
 
 std::string RwsClient::errorText(const std::string& body) {
@@ -200,13 +237,9 @@ std::string RwsClient::errorText(const std::string& body) {
       if (!text.empty()) return text;
     }
   }
-  std::smatch match;
-  static const std::regex msg("class=\"msg\"[^>]*>([^<]*)<");
-  static const std::regex code("class=\"code\"[^>]*>([^<]*)<");
-  if (std::regex_search(body, match, msg)) {
-    std::string text = trim(match[1].str());
-    std::smatch code_match;
-    if (std::regex_search(body, code_match, code)) text += ", code " + trim(code_match[1].str());
+  if (const auto msg = xhtmlClassText(body, "msg", 0)) {
+    std::string text = trim(*msg);
+    if (const auto code = xhtmlClassText(body, "code", 0)) text += ", code " + trim(*code);
     return text;
   }
   std::string text = trim(body);
@@ -331,12 +364,16 @@ std::vector<RwsElogMessage> RwsClient::eventLog(int domain) {
     return messages;
   }
   // XHTML: <li class="elog-message-li" title="/rw/elog/0/12"> with spans inside.
-  static const std::regex item_re("<li class=\"elog-message-li\" title=\"([^\"]*)\">([\\s\\S]*?)</li>");
-  for (auto it = std::sregex_iterator(response.body.begin(), response.body.end(), item_re);
-       it != std::sregex_iterator(); ++it) {
-    const std::string inner = (*it)[2].str();
+  const std::string& body = response.body;
+  static const std::string open = "<li class=\"elog-message-li\" title=\"";
+  for (std::size_t at = body.find(open); at != std::string::npos; at = body.find(open, at + open.size())) {
+    const std::size_t title_end = body.find("\">", at + open.size());
+    if (title_end == std::string::npos) break;
+    const std::size_t end = body.find("</li>", title_end);
+    if (end == std::string::npos) break;
+    const std::string inner = body.substr(title_end + 2, end - title_end - 2);
     RwsElogMessage m;
-    m.sequence = sequenceOf((*it)[1].str());
+    m.sequence = sequenceOf(body.substr(at + open.size(), title_end - at - open.size()));
     m.msgtype = replyField(inner, "msgtype");
     m.code = replyField(inner, "code");
     m.timestamp = replyField(inner, "tstamp");

@@ -1,4 +1,5 @@
-// EGM receiver: EgmRobot datagrams over loopback UDP, degrees -> radians, lost stream.
+// EGM receiver: EgmRobot datagrams over loopback UDP, degrees -> radians, lost stream, and every
+// datagram checked at the door (foreign sender, malformed, bad time, joint count, NaN).
 #include <arpa/inet.h>
 #include <egm.pb.h>
 #include <gtest/gtest.h>
@@ -41,6 +42,29 @@ std::string robotMessage(unsigned seq, double j1_deg, double ext1_deg) {
   m.mutable_testsignals()->add_signals(0.0);  // doScanTrigger
   return m.SerializeAsString();
 }
+
+// A UDP socket bound to 127.0.0.1 on a port from the OS: a sender whose source port is known.
+struct Sender {
+  int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  int port = 0;
+  Sender() {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a));
+    socklen_t len = sizeof(a);
+    ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+    port = ntohs(a.sin_port);
+  }
+  ~Sender() { ::close(fd); }
+  void send(int to_port, const std::string& data) const {
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(to_port));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ::sendto(fd, data.data(), data.size(), 0, reinterpret_cast<sockaddr*>(&addr), sizeof(addr));
+  }
+};
 
 void sendTo(int port, const std::string& data) {
   const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
@@ -113,4 +137,112 @@ TEST(EgmReceiver, BindFailureIsClear) {
   EgmReceiver first(0, "127.0.0.1");
   EXPECT_THROW(EgmReceiver(0, "not-an-address"), std::invalid_argument);
   EXPECT_THROW(EgmReceiver(70000), std::invalid_argument);
+  EXPECT_THROW(EgmReceiver(0, "127.0.0.1", {"controller", 0}), std::invalid_argument);
+  EXPECT_THROW(EgmReceiver(0, "127.0.0.1", {"127.0.0.1", 70000}), std::invalid_argument);
+}
+
+laam::EgmReject rejectionOf(const std::string& datagram) {
+  try {
+    laam::parseEgmRobot(datagram);
+  } catch (const laam::EgmDatagramError& e) {
+    return e.reason();
+  }
+  ADD_FAILURE() << "datagram accepted";
+  return laam::EgmReject::ForeignSender;
+}
+
+TEST(EgmReceiver, RefusesEachBadFieldWithItsReason) {
+  using laam::EgmReject;
+  abb::egm::EgmRobot m;
+  ASSERT_TRUE(m.ParseFromString(robotMessage(1, 0.0, 0.0)));
+  auto with = [&](auto change) {
+    abb::egm::EgmRobot c = m;
+    change(c);
+    return c.SerializeAsString();
+  };
+  EXPECT_EQ(rejectionOf("\x08"), EgmReject::Malformed);  // truncated varint
+  EXPECT_EQ(rejectionOf(with([](auto& c) { c.mutable_feedback()->mutable_joints()->add_joints(1.0); })),
+            EgmReject::JointCount);  // 7 robot joints
+  EXPECT_EQ(rejectionOf(with([](auto& c) {
+              for (int i = 0; i < 7; ++i) c.mutable_feedback()->mutable_externaljoints()->add_joints(0.0);
+            })),
+            EgmReject::JointCount);
+  EXPECT_EQ(rejectionOf(with([](auto& c) { c.mutable_feedback()->mutable_joints()->set_joints(2, NAN); })),
+            EgmReject::NonFinite);
+  EXPECT_EQ(rejectionOf(with([](auto& c) { c.mutable_feedback()->mutable_externaljoints()->set_joints(0, INFINITY); })),
+            EgmReject::NonFinite);
+  EXPECT_EQ(rejectionOf(with([](auto& c) { c.mutable_feedback()->mutable_cartesian()->mutable_pos()->set_y(NAN); })),
+            EgmReject::NonFinite);
+  EXPECT_EQ(
+      rejectionOf(with([](auto& c) { c.mutable_feedback()->mutable_cartesian()->mutable_orient()->set_u3(NAN); })),
+      EgmReject::NonFinite);
+  EXPECT_EQ(rejectionOf(with([](auto& c) { c.mutable_testsignals()->set_signals(0, NAN); })), EgmReject::NonFinite);
+  // Times a ros::Time cannot hold (it threw in the bridge's receiver thread).
+  EXPECT_EQ(rejectionOf(with([](auto& c) { c.mutable_feedback()->mutable_time()->set_usec(1000000); })),
+            EgmReject::BadTime);
+  EXPECT_EQ(rejectionOf(with([](auto& c) { c.mutable_feedback()->mutable_time()->set_usec(~0ull); })),
+            EgmReject::BadTime);
+  EXPECT_EQ(rejectionOf(with([](auto& c) { c.mutable_feedback()->mutable_time()->set_sec(1ull << 32); })),
+            EgmReject::BadTime);
+  // The largest valid time is accepted.
+  const auto edge = laam::parseEgmRobot(with([](auto& c) {
+    c.mutable_feedback()->mutable_time()->set_sec(0xffffffffull);
+    c.mutable_feedback()->mutable_time()->set_usec(999999);
+  }));
+  EXPECT_EQ(edge.clock_sec, 0xffffffffull);
+  EXPECT_EQ(edge.clock_usec, 999999u);
+}
+
+TEST(EgmReceiver, CountsEveryBadDatagramAndKeepsReceiving) {
+  EgmReceiver receiver(0, "127.0.0.1");
+  abb::egm::EgmRobot bad_time, nan, seven;
+  ASSERT_TRUE(bad_time.ParseFromString(robotMessage(1, 0.0, 0.0)));
+  nan = seven = bad_time;
+  bad_time.mutable_feedback()->mutable_time()->set_usec(5000000);
+  nan.mutable_feedback()->mutable_joints()->set_joints(0, NAN);
+  seven.mutable_feedback()->mutable_joints()->add_joints(0.0);
+  sendTo(receiver.port(), "");
+  sendTo(receiver.port(), bad_time.SerializeAsString());
+  sendTo(receiver.port(), nan.SerializeAsString());
+  sendTo(receiver.port(), seven.SerializeAsString());
+  sendTo(receiver.port(), robotMessage(9, 0.0, 0.0));
+  const auto s = receiver.receive(1.0);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_EQ(s->seqno, 9u);
+  const auto& n = receiver.rejectCounts();
+  EXPECT_EQ(n.malformed, 1u);
+  EXPECT_EQ(n.bad_time, 1u);
+  EXPECT_EQ(n.non_finite, 1u);
+  EXPECT_EQ(n.joint_count, 1u);
+  EXPECT_EQ(n.foreign_sender, 0u);
+  EXPECT_EQ(receiver.invalidCount(), 4u);
+}
+
+TEST(EgmReceiver, DropsASpoofedStreamFromAnotherPortWithoutCountingItAlive) {
+  const Sender controller, spoofer;
+  EgmReceiver receiver(0, "127.0.0.1", {"127.0.0.1", controller.port});
+  // A valid stream from the wrong port: dropped, and the stream still counts as lost.
+  for (unsigned i = 0; i < 5; ++i) spoofer.send(receiver.port(), robotMessage(100 + i, 0.0, 0.0));
+  EXPECT_FALSE(receiver.receive(0.2).has_value());
+  EXPECT_FALSE(receiver.streamAlive(10.0));
+  EXPECT_GE(receiver.rejectCounts().foreign_sender, 1u);
+  EXPECT_NE(receiver.lastError().find("not the controller"), std::string::npos) << receiver.lastError();
+  // The controller's own datagrams still come through between the spoofed ones (in order: by
+  // the time seqno 7 is returned, all six spoofed ones have been read).
+  spoofer.send(receiver.port(), robotMessage(200, 0.0, 0.0));
+  controller.send(receiver.port(), robotMessage(7, 0.0, 0.0));
+  const auto s = receiver.receive(1.0);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_EQ(s->seqno, 7u);
+  EXPECT_TRUE(receiver.streamAlive(10.0));
+  EXPECT_EQ(receiver.rejectCounts().foreign_sender, 6u);
+}
+
+TEST(EgmReceiver, DropsASpoofedStreamFromAnotherAddress) {
+  // 127.0.0.2 is the controller; the datagrams come from 127.0.0.1.
+  EgmReceiver receiver(0, "127.0.0.1", {"127.0.0.2", 0});
+  sendTo(receiver.port(), robotMessage(1, 0.0, 0.0));
+  EXPECT_FALSE(receiver.receive(0.2).has_value());
+  EXPECT_EQ(receiver.rejectCounts().foreign_sender, 1u);
+  EXPECT_FALSE(receiver.streamAlive(10.0));
 }

@@ -1,4 +1,5 @@
-// RwsClient against an in-test RWS 1.0 fake (digest challenge, cookies, recorded requests).
+// RwsClient against an in-test RWS 1.0 fake (digest challenge, cookies, recorded requests), and
+// against replies no controller should send: lost, delayed, truncated, 10 MB, wrong content.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -274,4 +275,91 @@ TEST(RwsClient, RejectsUnsafeNamesBeforeSending) {
   EXPECT_THROW(client.setDigitalSignal("do Laser", true), std::invalid_argument);
   EXPECT_THROW(client.unloadModule("A&B"), std::invalid_argument);
   EXPECT_TRUE(server.requests().empty());
+}
+
+using laam_test::RawReplyServer;
+
+// Every bad reply is an RwsError (the runner's safe stop handles those), never a crash or hang.
+TEST(RwsClient, TruncatedReplyIsAClearError) {
+  RawReplyServer server(
+      "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nContent-Length: 500\r\n\r\n"
+      R"({"_embedded":{"_state":[{"ctrlexecstate":"run)");
+  RwsOptions o;
+  o.port = server.port();
+  o.request_timeout = 30.0;  // the cut is seen when the peer closes, not by the timeout
+  RwsClient client(o);
+  try {
+    client.executionState();
+    FAIL();
+  } catch (const RwsError& e) {
+    EXPECT_TRUE(e.connectionLost()) << e.what();
+  }
+}
+
+TEST(RwsClient, GarbageInsteadOfHttpIsAClearError) {
+  RawReplyServer server("\x16\x03\x01 this is not HTTP at all\r\n\r\n");
+  RwsOptions o;
+  o.port = server.port();
+  RwsClient client(o);
+  EXPECT_THROW(client.executionState(), RwsError);
+}
+
+TEST(RwsClient, TenMegabyteReplyIsCutOffWithAClearError) {
+  FakeRwsServer server;
+  const std::string huge(10u << 20, 'x');
+  server.setHandler([&huge](const httplib::Request&, httplib::Response& res) {
+    res.set_content("{\"_embedded\":{\"_state\":[{\"ctrlexecstate\":\"" + huge + "\"}]}}", "application/json");
+  });
+  RwsClient client(optionsFor(server));
+  try {
+    client.executionState();
+    FAIL();
+  } catch (const RwsError& e) {
+    EXPECT_NE(std::string(e.what()).find("reply longer than 1048576 bytes"), std::string::npos) << e.what();
+  }
+  // The next reply of normal size goes through again.
+  server.setHandler([](const httplib::Request&, httplib::Response& res) {
+    res.set_content(jsonState("rap-execution", "ctrlexecstate", "running"), "application/json");
+  });
+  EXPECT_EQ(client.executionState(), "running");
+}
+
+TEST(RwsClient, WrongContentIsAClearError) {
+  FakeRwsServer server;
+  std::string body, type = "application/json";
+  server.setHandler([&](const httplib::Request& req, httplib::Response& res) {
+    if (req.path != "/logout") res.set_content(body, type);
+  });
+  RwsClient client(optionsFor(server));
+  auto failsWith = [&](const std::string& reply, const std::string& text) {
+    body = reply;
+    try {
+      client.digitalSignal("doLaserOn");
+      ADD_FAILURE() << "accepted: " << reply.substr(0, 80);
+    } catch (const RwsError& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  };
+  failsWith(jsonState("ios-signal-li", "lvalue", "banana"), "is not a digital value");
+  failsWith(jsonState("ios-signal-li", "other", "1"), "reply has no 'lvalue' field");
+  failsWith(R"({"_embedded":{"_state":"not a list"}})", "no 'lvalue'");
+  failsWith(R"({"_embedded":{"_state":[{"lvalue":{"nested":[1,2]}}]}})", "no 'lvalue'");
+  failsWith(R"([1,2,3])", "no 'lvalue'");
+  // Nesting deep enough to overflow a recursive parser or dump().
+  failsWith(std::string(200000, '[') + std::string(200000, ']'), "no 'lvalue'");
+  failsWith(R"({"_embedded":{"_state":[{"lvalue":)" + std::string(200000, '[') + std::string(200000, ']') + "}]}}",
+            "no 'lvalue'");
+  type = "application/xhtml+xml";
+  failsWith("<html><body>Service unavailable</body></html>", "no 'lvalue'");
+  failsWith("<span class=\"lvalue\"", "no 'lvalue'");  // cut inside the tag
+  // A value of 900 kB without markup (within the bound): no regex to overflow the stack.
+  failsWith("<span class=\"lvalue\">" + std::string(900000, '1') + "</span>", "is not a digital value");
+  body = "<span class=\"lvalue\">1</span>";
+  EXPECT_TRUE(client.digitalSignal("doLaserOn"));
+}
+
+TEST(RwsClient, ErrorTextOfAHugeXhtmlReplyIsBounded) {
+  const std::string text = RwsClient::errorText("<html>" + std::string(500000, 'e') + "</html>");
+  EXPECT_LE(text.size(), 210u);
+  EXPECT_EQ(RwsClient::errorText("<span class=\"msg\">" + std::string(500000, 'm') + "</span>").size(), 500000u);
 }
