@@ -4,6 +4,7 @@
 // Units: metres; workpiece frame, the part's bottom on the substrate top (z = 0).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -16,6 +17,10 @@
 #include "laam_correction/cell/build_runner.hpp"
 
 namespace laam {
+
+/// The bounds every goal is checked against (docs/cell.md, "What a goal may ask").
+constexpr double kMinLayerHeight = 0.00005;  ///< m (0.05 mm): thinner deposits hundreds of programs at one z
+constexpr double kMaxLayerHeight = 0.005;    ///< m (5 mm): far beyond any DED bead height
 
 /// A build request as the BuildPart goal states it; zeros take the cell's defaults.
 struct BuildGoal {
@@ -34,11 +39,20 @@ struct CellBuildConfig {
   NominalPathParams nominal;                                   ///< nominal hatch (Table 1)
   PlannerParams planner;                                       ///< what H_a after a correction is measured with
   bool measure_after_correction = true;                        ///< scan again after a correction
-  int max_cycles = 100;                                        ///< runBuild's limit
+  int max_cycles = 100;                                        ///< runBuild's limit; goals needing more are refused
+  int max_layers = 2000;                                       ///< count, nominal layers a goal may ask for
+  std::string parts_dir;                           ///< folder goal part files must lie in ("": none allowed)
+  std::uintmax_t max_part_file_bytes = 64u << 20;  ///< bytes, largest goal part file
 };
 
-/// Throws std::invalid_argument unless default_part_size is [sx, sy, sz] > 0 m (the nodelet's text).
+/// Throws std::invalid_argument unless default_part_size is [sx, sy, sz] > 0 m (the nodelet's text)
+/// and the counts and the part file size are > 0.
 void validateCellBuildConfig(const CellBuildConfig& config);
+
+/// The goal's part file made safe to open: resolved (symlinks and "..") and refused unless it is
+/// a regular file of at most config.max_part_file_bytes inside config.parts_dir (also resolved).
+/// Throws BuildGoalError with the reason. Returns the resolved path.
+std::string checkedPartFile(const std::string& part_file, const CellBuildConfig& config);
 
 /// The planner's live strategy parameters as they were when the build started (build.json only).
 struct PlannerStrategy {
@@ -74,7 +88,9 @@ struct PreparedBuild {
   nlohmann::json section;          ///< summary.json's "section": the part's x-y box (centre_m, size_m)
 };
 
-/// Completes and checks the goal in the order the action reports: heights, the part (read, at
+/// Completes and checks the goal in the order the action reports: heights (finite; layer height
+/// in [kMinLayerHeight, kMaxLayerHeight]; cycle height >= layer height; no more than
+/// config.max_layers layers nor config.max_cycles cycles), the part (checkedPartFile, read, at
 /// z = 0, tall enough), the strategy. Throws BuildGoalError with the reason.
 PreparedBuild prepareBuild(const BuildGoal& goal, const CellBuildConfig& config, const BuildStrategy& strategy);
 

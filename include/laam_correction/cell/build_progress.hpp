@@ -62,7 +62,8 @@ class BuildProgress {
   std::vector<CycleRecord> cycles_;
 };
 
-/// The build result's message: "cancelled", the failure, or "built to <mm> mm".
+/// The build result's message: "cancelled" (or why), "build failed: <failure>", or "built to <mm> mm"
+/// (a goal refused before it began is "goal rejected: ...", said by the supervisor).
 std::string buildResultMessage(bool cancelled, const std::string& failure, double final_height);
 
 /// Integrated |z - z_nom| (m^3) of a height map against the part's nominal top surface

@@ -1,39 +1,101 @@
 #include "laam_correction/cell/build_goal.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <sstream>
 
 #include "laam_correction/cad/stl_shapes.hpp"
 
 namespace laam {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string mm(double m) {
+  std::ostringstream s;
+  s << m * 1e3 << " mm";
+  return s.str();
+}
+
+// A goal's height: 0 takes the default; negative, NaN or infinite is refused.
+double heightOrDefault(double value, double fallback, const char* name) {
+  if (!std::isfinite(value) || value < 0.0)
+    throw BuildGoalError(std::string(name) + " must be a finite height >= 0 m (0: the default), not " +
+                         std::to_string(value));
+  return value > 0.0 ? value : fallback;
+}
+
+}  // namespace
 
 void validateCellBuildConfig(const CellBuildConfig& c) {
   const auto& s = c.default_part_size;
   if (s.size() != 3 || !(s[0] > 0 && s[1] > 0 && s[2] > 0))
     throw std::invalid_argument("CellSupervisor: ~default_part_size must be [sx, sy, sz] > 0 m");
+  if (c.max_cycles < 1 || c.max_layers < 1 || c.max_part_file_bytes == 0)
+    throw std::invalid_argument("CellSupervisor: ~max_cycles, ~max_layers and ~max_part_file_size must be > 0");
+}
+
+std::string checkedPartFile(const std::string& part_file, const CellBuildConfig& config) {
+  if (config.parts_dir.empty())
+    throw BuildGoalError("part_file given, but the cell has no parts folder (~parts_dir): only the default block");
+  std::error_code ec;
+  const fs::path dir = fs::canonical(config.parts_dir, ec);
+  if (ec || !fs::is_directory(dir)) throw BuildGoalError("the parts folder " + config.parts_dir + " is not a folder");
+  // Relative names are inside the parts folder; canonical() resolves every symlink and "..".
+  const fs::path asked = fs::path(part_file).is_absolute() ? fs::path(part_file) : dir / part_file;
+  const fs::path path = fs::canonical(asked, ec);
+  if (ec) throw BuildGoalError("cannot use the part: " + part_file + ": " + ec.message());
+  const auto rel = path.lexically_relative(dir);
+  if (rel.empty() || *rel.begin() == "..")
+    throw BuildGoalError("cannot use the part: " + part_file + " is not inside the parts folder " + dir.string());
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::is_regular_file(st))
+    throw BuildGoalError("cannot use the part: " + part_file + " is not a regular file");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec || size > config.max_part_file_bytes)
+    throw BuildGoalError("cannot use the part: " + part_file + " has " + std::to_string(size) + " bytes, more than " +
+                         std::to_string(config.max_part_file_bytes));
+  return path.string();
 }
 
 PreparedBuild prepareBuild(const BuildGoal& goal, const CellBuildConfig& config, const BuildStrategy& strategy) {
   // Zeros take the cell's defaults (Table 1, the paper's block).
-  const double h = goal.layer_height > 0 ? goal.layer_height : 0.0005;
-  const double hn = goal.cycle_height > 0 ? goal.cycle_height : 8 * h;
-  if (!(h <= 0.005) || hn < h - 1e-12)
-    throw BuildGoalError("need 0 < layer_height <= 0.005 m and cycle_height >= layer_height");
+  const double h = heightOrDefault(goal.layer_height, 0.0005, "layer_height");
+  const double hn = heightOrDefault(goal.cycle_height, 8 * h, "cycle_height");
+  const double total_asked = heightOrDefault(goal.total_height, 0.0, "total_height");
+  if (h < kMinLayerHeight - 1e-12 || h > kMaxLayerHeight + 1e-12)
+    throw BuildGoalError("layer_height " + mm(h) + " is outside [" + mm(kMinLayerHeight) + ", " + mm(kMaxLayerHeight) +
+                         "]");
+  if (hn < h - 1e-12) throw BuildGoalError("cycle_height " + mm(hn) + " is below layer_height " + mm(h));
+  if (hn / h > config.max_layers)
+    throw BuildGoalError("cycle_height " + mm(hn) + " is more than ~max_layers (" + std::to_string(config.max_layers) +
+                         ") layers of " + mm(h));
   PreparedBuild b;
   try {
     const auto& size = config.default_part_size;
     b.soup = goal.part_file.empty() ? boxMesh(size.at(0), size.at(1), size.at(2))
-                                    : readStl(goal.part_file, config.part_unit_scale);
+                                    : readStl(checkedPartFile(goal.part_file, config), config.part_unit_scale);
     b.part = std::make_shared<PartMesh>(b.soup);
+  } catch (const BuildGoalError&) {
+    throw;
   } catch (const std::exception& e) {
     throw BuildGoalError(std::string("cannot use the part: ") + e.what());
   }
   const auto& part = b.part;
   const double part_height = part->max().z() - part->min().z();
-  const double total = goal.total_height > 0 ? goal.total_height : part_height;
+  const double total = total_asked > 0 ? total_asked : part_height;
   if (std::abs(part->min().z()) > 1e-6)
     throw BuildGoalError("the part's bottom must be at z = 0 (the substrate top, workpiece frame); it is at " +
                          std::to_string(part->min().z()) + " m");
   if (total > part_height + 1e-9) throw BuildGoalError("total_height exceeds the part's height");
+  if (total < h - 1e-12) throw BuildGoalError("total_height " + mm(total) + " is below one layer of " + mm(h));
+  if (total / h > config.max_layers + 1e-9)
+    throw BuildGoalError("total_height " + mm(total) + " needs " + std::to_string(std::lround(total / h)) +
+                         " layers of " + mm(h) + ", more than ~max_layers (" + std::to_string(config.max_layers) + ")");
+  if (std::ceil(total / hn - 1e-9) > config.max_cycles)
+    throw BuildGoalError("total_height " + mm(total) + " needs " + std::to_string(std::lround(std::ceil(total / hn))) +
+                         " cycles of " + mm(hn) + ", more than ~max_cycles (" + std::to_string(config.max_cycles) +
+                         ")");
 
   BuildSpec& spec = b.spec;
   spec.nominal = config.nominal;

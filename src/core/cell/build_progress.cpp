@@ -59,7 +59,7 @@ BuildOutcome BuildProgress::partialOutcome(BuildOutcome outcome, bool cancelled)
 }
 
 std::string buildResultMessage(bool cancelled, const std::string& failure, double final_height) {
-  if (!failure.empty()) return failure;
+  if (!failure.empty()) return cancelled ? failure : "build failed: " + failure;
   return cancelled ? "cancelled" : "built to " + std::to_string(final_height * 1e3) + " mm";
 }
 

@@ -12,6 +12,7 @@
 #include <ctime>
 #include <stdexcept>
 
+#include "laam_correction/io/atomic_write.hpp"
 #include "laam_correction/io/plan_json.hpp"
 
 namespace laam {
@@ -114,12 +115,10 @@ void BuildRecord::writeCycleFile(int cycle, const std::string& name, const std::
 
 void BuildRecord::writeScan(int cycle, const std::string& what, const Cloud& cloud) {
   const std::string path = cycleDir(cycle) + "/scan_" + fileSafe(what) + ".pcd";
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   if (cloud.empty()) throw std::runtime_error("refusing to record an empty scan as " + path);
-  if (pcl::io::savePCDFileBinary(tmp, cloud) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot write " + path);
-  }
+  writeFileAtomicallyWith(path, [&](const std::string& tmp) {
+    if (pcl::io::savePCDFileBinary(tmp, cloud) != 0) throw std::runtime_error("cannot write " + path);
+  });
 }
 
 void BuildRecord::writeScanSidecar(int cycle, const std::string& what, const std::string& json_text) {

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "laam_correction/io/atomic_write.hpp"
+
 namespace laam {
 
 Pose makePose(const Eigen::Vector3d& t, double qx, double qy, double qz, double qw) {
@@ -107,14 +109,22 @@ void writeScan(const AssembledScan& scan, const std::string& dir, const std::str
   if (ec) throw ScanWriteError("cannot create scan folder '" + dir + "': " + ec.message());
   const std::string pcd = (fs::path(dir) / (stem + ".pcd")).string();
   const std::string json = (fs::path(dir) / (stem + ".json")).string();
-  if (!scan.cloud || scan.cloud->empty()) {
-    // PCL refuses to write an empty cloud; write a valid empty PCD by hand so the scan is kept.
-    std::ofstream f(pcd);
-    f << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\n"
-         "TYPE F F F F\nCOUNT 1 1 1 1\nWIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n";
-    if (!f) throw ScanWriteError("cannot write '" + pcd + "'");
-  } else if (pcl::io::savePCDFileBinary(pcd, *scan.cloud) != 0) {
-    throw ScanWriteError("cannot write '" + pcd + "'");
+  try {
+    if (!scan.cloud || scan.cloud->empty()) {
+      // PCL refuses to write an empty cloud; write a valid empty PCD by hand so the scan is kept.
+      writeFileAtomically(pcd,
+                          "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z intensity\n"
+                          "SIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n"
+                          "POINTS 0\nDATA ascii\n");
+    } else {
+      writeFileAtomicallyWith(pcd, [&](const std::string& tmp) {
+        if (pcl::io::savePCDFileBinary(tmp, *scan.cloud) != 0) throw ScanWriteError("cannot write '" + pcd + "'");
+      });
+    }
+  } catch (const ScanWriteError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ScanWriteError("cannot write '" + pcd + "': " + e.what());
   }
   nlohmann::json j;
   j["units"] = "metres, seconds; points x y z intensity in frame_id";
@@ -139,9 +149,13 @@ void writeScan(const AssembledScan& scan, const std::string& dir, const std::str
     poses.push_back(e);
   }
   j["flange_poses"] = poses;
-  std::ofstream f(json);
-  f << std::setprecision(12) << j.dump(1) << "\n";
-  if (!f) throw ScanWriteError("cannot write '" + json + "'");
+  std::ostringstream text;
+  text << std::setprecision(12) << j.dump(1) << "\n";
+  try {
+    writeFileAtomically(json, text.str());
+  } catch (const std::exception& e) {
+    throw ScanWriteError("cannot write '" + json + "': " + e.what());
+  }
   if (pcd_path) *pcd_path = pcd;
   if (json_path) *json_path = json;
 }

@@ -1,9 +1,11 @@
 // A BuildPart goal made into the runner's spec and the record's info (prepareBuild): defaults,
 // the part's checks and the strategy's, with the texts the action aborts with.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "laam_correction/cad/stl_shapes.hpp"
 #include "laam_correction/cell/build_goal.hpp"
@@ -100,19 +102,101 @@ TEST(BuildGoal, DefaultHatchAnglesAreTheNominalOnes) {
 TEST(BuildGoal, BadHeightsAreRefused) {
   BuildGoal goal;
   goal.layer_height = 0.006;
-  EXPECT_EQ(abortText(goal), "need 0 < layer_height <= 0.005 m and cycle_height >= layer_height");
+  EXPECT_EQ(abortText(goal), "layer_height 6 mm is outside [0.05 mm, 5 mm]");
+  goal.layer_height = 1e-9;  // hundreds of programs at one z: a nozzle crash
+  EXPECT_EQ(abortText(goal), "layer_height 1e-06 mm is outside [0.05 mm, 5 mm]");
   goal.layer_height = 0.0005;
   goal.cycle_height = 0.0004;
-  EXPECT_EQ(abortText(goal), "need 0 < layer_height <= 0.005 m and cycle_height >= layer_height");
+  EXPECT_EQ(abortText(goal), "cycle_height 0.4 mm is below layer_height 0.5 mm");
   goal.cycle_height = 0.0;
   goal.total_height = 0.017;
   EXPECT_EQ(abortText(goal), "total_height exceeds the part's height");
+  goal.total_height = 0.0002;
+  EXPECT_EQ(abortText(goal), "total_height 0.2 mm is below one layer of 0.5 mm");
 }
 
-TEST(BuildGoal, UnusablePartIsRefused) {
+TEST(BuildGoal, NonFiniteAndNegativeHeightsAreRefused) {
+  for (double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL, -0.0005}) {
+    BuildGoal goal;
+    goal.layer_height = bad;
+    EXPECT_EQ(abortText(goal).rfind("layer_height must be a finite height >= 0 m", 0), 0u) << abortText(goal);
+    goal = {};
+    goal.cycle_height = bad;  // lround(inf) before
+    EXPECT_EQ(abortText(goal).rfind("cycle_height must be a finite height >= 0 m", 0), 0u) << abortText(goal);
+    goal = {};
+    goal.total_height = bad;
+    EXPECT_EQ(abortText(goal).rfind("total_height must be a finite height >= 0 m", 0), 0u) << abortText(goal);
+  }
+}
+
+TEST(BuildGoal, LayerAndCycleCountsAreBounded) {
+  CellBuildConfig config;
+  config.max_layers = 100;
+  config.max_cycles = 3;
   BuildGoal goal;
-  goal.part_file = "/nonexistent/part.stl";
-  EXPECT_EQ(abortText(goal).rfind("cannot use the part: ", 0), 0u) << abortText(goal);
+  goal.layer_height = 0.0001;  // 160 layers for the 16 mm block
+  EXPECT_EQ(abortText(goal, config), "total_height 16 mm needs 160 layers of 0.1 mm, more than ~max_layers (100)");
+  goal.cycle_height = 0.02;
+  EXPECT_EQ(abortText(goal, config), "cycle_height 20 mm is more than ~max_layers (100) layers of 0.1 mm");
+  goal = {};  // 0.5 mm layers, 4 mm cycles: 4 cycles for 16 mm
+  EXPECT_EQ(abortText(goal, config), "total_height 16 mm needs 4 cycles of 4 mm, more than ~max_cycles (3)");
+  goal.total_height = 0.012;
+  EXPECT_EQ(abortText(goal, config), "");
+}
+
+class PartsFolder : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char tmpl[] = "/tmp/laam_parts_XXXXXX";
+    root_ = ::mkdtemp(tmpl);
+    config_.parts_dir = root_ + "/parts";
+    std::filesystem::create_directory(config_.parts_dir);
+    config_.part_unit_scale = 1.0;
+    writeStl(config_.parts_dir + "/block.stl", boxMesh(0.01, 0.01, 0.005), StlFormat::Binary);
+    writeStl(root_ + "/outside.stl", boxMesh(0.01, 0.01, 0.005), StlFormat::Binary);
+  }
+  void TearDown() override { std::filesystem::remove_all(root_); }
+  std::string abort(const std::string& part) {
+    BuildGoal goal;
+    goal.part_file = part;
+    return abortText(goal, config_);
+  }
+  std::string root_;
+  CellBuildConfig config_;
+};
+
+TEST_F(PartsFolder, PartsInsideTheFolderAreBuilt) {
+  EXPECT_EQ(abort(config_.parts_dir + "/block.stl"), "");
+  EXPECT_EQ(abort("block.stl"), "");  // relative: inside the parts folder
+  std::filesystem::create_directory(config_.parts_dir + "/sub");
+  std::filesystem::create_symlink("../block.stl", config_.parts_dir + "/sub/link.stl");
+  EXPECT_EQ(abort("sub/link.stl"), "");  // a link that stays inside
+}
+
+TEST_F(PartsFolder, EverythingElseIsRefused) {
+  EXPECT_EQ(abort(root_ + "/outside.stl"),
+            "cannot use the part: " + root_ + "/outside.stl is not inside the parts folder " + config_.parts_dir);
+  EXPECT_NE(abort("../outside.stl").find("is not inside the parts folder"), std::string::npos);
+  std::filesystem::create_symlink(root_ + "/outside.stl", config_.parts_dir + "/escape.stl");
+  EXPECT_NE(abort("escape.stl").find("is not inside the parts folder"), std::string::npos);
+  std::filesystem::create_symlink("/dev/zero", config_.parts_dir + "/zero.stl");
+  EXPECT_NE(abort("zero.stl").find("is not inside the parts folder"), std::string::npos);
+  EXPECT_NE(abort("/dev/zero").find("is not inside the parts folder"), std::string::npos);
+  std::filesystem::create_directory(config_.parts_dir + "/folder.stl");
+  EXPECT_EQ(abort("folder.stl"), "cannot use the part: folder.stl is not a regular file");
+  EXPECT_EQ(abort("missing.stl").rfind("cannot use the part: missing.stl: ", 0), 0u) << abort("missing.stl");
+  config_.max_part_file_bytes = 100;
+  EXPECT_EQ(abort("block.stl").rfind("cannot use the part: block.stl has ", 0), 0u) << abort("block.stl");
+  EXPECT_NE(abort("block.stl").find("bytes, more than 100"), std::string::npos);
+  config_.parts_dir.clear();
+  EXPECT_EQ(abort("block.stl"),
+            "part_file given, but the cell has no parts folder (~parts_dir): only the default block");
+}
+
+TEST_F(PartsFolder, AFifoIsNotAPart) {
+  const std::string fifo = config_.parts_dir + "/pipe.stl";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(abort("pipe.stl"), "cannot use the part: pipe.stl is not a regular file");  // would block a reader
 }
 
 TEST(BuildGoal, PartMustStandOnTheSubstrate) {
@@ -125,6 +209,7 @@ TEST(BuildGoal, PartMustStandOnTheSubstrate) {
   goal.part_file = dir + "/raised.stl";
   CellBuildConfig config;
   config.part_unit_scale = 1.0;
+  config.parts_dir = dir;
   EXPECT_EQ(abortText(goal, config)
                 .rfind("the part's bottom must be at z = 0 (the substrate top, workpiece frame); it is at 0.002", 0),
             0u)
@@ -154,6 +239,9 @@ TEST(BuildGoal, BadStrategyIsRefused) {
 TEST(BuildGoal, CellConfigCheck) {
   CellBuildConfig c;
   EXPECT_NO_THROW(validateCellBuildConfig(c));
+  c.max_layers = 0;
+  EXPECT_THROW(validateCellBuildConfig(c), std::invalid_argument);
+  c.max_layers = 10;
   c.default_part_size = {0.03, 0.03};
   EXPECT_THROW(validateCellBuildConfig(c), std::invalid_argument);
   c.default_part_size = {0.03, 0.0, 0.01};

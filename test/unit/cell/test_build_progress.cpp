@@ -125,7 +125,7 @@ TEST(BuildProgress, PartialOutcomeSumsTheCyclesDone) {
 TEST(BuildProgress, ResultMessage) {
   EXPECT_EQ(buildResultMessage(true, "", 0.01), "cancelled");
   EXPECT_EQ(buildResultMessage(true, "cancelled during scan: stopped", 0.01), "cancelled during scan: stopped");
-  EXPECT_EQ(buildResultMessage(false, "bridge down", 0.01), "bridge down");
+  EXPECT_EQ(buildResultMessage(false, "bridge down", 0.01), "build failed: bridge down");
   EXPECT_EQ(buildResultMessage(false, "", 0.016), "built to 16.000000 mm");
 }
 

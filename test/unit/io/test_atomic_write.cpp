@@ -65,3 +65,31 @@ TEST(AtomicWrite, ErrorTextsNameThePath) {
   EXPECT_TRUE(fs::is_directory(d + "/dir"));
   EXPECT_TRUE(noTemporaries(d));
 }
+
+TEST(AtomicWrite, AWriterGivenATemporaryPath) {
+  const std::string d = freshDir("with");
+  std::string seen;
+  writeFileAtomicallyWith(d + "/scan.pcd", [&](const std::string& tmp) {
+    seen = tmp;
+    EXPECT_FALSE(fs::exists(d + "/scan.pcd"));  // nothing under the final name while writing
+    std::ofstream(tmp) << "points";
+  });
+  EXPECT_NE(seen, d + "/scan.pcd");
+  EXPECT_EQ(seen.rfind(d + "/scan.pcd.tmp.", 0), 0u);
+  EXPECT_EQ(slurp(d + "/scan.pcd"), "points");
+  EXPECT_TRUE(noTemporaries(d));
+  // A writer that fails half-way: the old file stays, the temporary goes, the error passes on.
+  EXPECT_THROW(writeFileAtomicallyWith(d + "/scan.pcd",
+                                       [&](const std::string& tmp) {
+                                         std::ofstream(tmp) << "half";
+                                         throw std::runtime_error("disk full");
+                                       }),
+               std::runtime_error);
+  EXPECT_EQ(slurp(d + "/scan.pcd"), "points");
+  EXPECT_TRUE(noTemporaries(d));
+  // A writer that wrote nothing: there is nothing to flush, an IoError names the path.
+  EXPECT_EQ(errorOf([&] {
+              writeFileAtomicallyWith(d + "/none.pcd", [](const std::string&) {});
+            }).rfind("cannot flush to disk " + d + "/none.pcd", 0),
+            0u);
+}
