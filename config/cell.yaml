@@ -16,7 +16,10 @@ scan_wait: 20.0                 # s (wall), wait for the assembled cloud after a
 connect_timeout: 20.0           # s (wall), wait for the bridge / planner / assembler to come up
 program_timeout: 0.0            # s (wall) per program, 0 = no limit
 measure_after_correction: true  # scan again after the correction layers to measure H_a,i
-max_cycles: 100                 # count, safety limit
+max_cycles: 100                 # count, safety limit; a goal needing more cycles is rejected
+max_layers: 2000                # count, nominal layers one goal may ask for (total_height / layer_height)
+parts_dir: ""                   # folder goal part files must lie in (symlinks resolved, must stay inside); "" = only the default block
+max_part_file_size: 67108864    # bytes, largest goal part file (64 MiB)
 hatch_spacing: 0.001            # m, nominal zigzag hatch (Table 1: 1 mm)
 print_speed: 0.02               # m/s, nominal deposition speed (Table 1: 20 mm/s)
 travel_speed: 0.05              # m/s, laser-off moves

@@ -16,6 +16,7 @@
   <arg name="time_scale" default="10.0" doc="sim: controller seconds per wall second"/>
   <arg name="egm_rate" default="50.0" doc="sim: EGM messages per controller second (IRC5: 250)"/>
   <arg name="output_root" default="$(env HOME)/laam_builds" doc="folder of the build folders"/>
+  <arg name="parts_dir" default="$(env HOME)/laam_parts" doc="folder BuildPart goals may take part files from (relative names are inside it)"/>
   <arg name="seed" default="1" doc="sim: scanner noise seed (the twin's seed comes with each build goal)"/>
   <arg name="profile_rate" default="100.0" doc="sim: scanner profiles per second (controller time): 0.2 mm apart on a 20 mm/s pass, finer than the planner's 0.3 mm voxel; at time scale 10 the emulator ray-casts 1000 profiles per wall second"/>
   <arg name="manager_threads" default="6"/>
@@ -73,6 +74,7 @@
           output="screen">
       <rosparam command="load" file="$(find laam_correction)/config/cell.yaml"/>
       <param name="output_root" value="$(arg output_root)"/>
+      <param name="parts_dir" value="$(arg parts_dir)"/>
       <param name="twin_ns" value="$(eval '/laam/process_twin' if arg('sim') else '')"/>
     </node>
 

@@ -97,6 +97,7 @@ laam_add_gtest(test_controller_emulator SOURCES unit/emulator/test_controller_em
 laam_add_gtest(test_build_record SOURCES unit/cell/test_build_record.cpp LIBS laam_core)
 # The ROS-side message conversions and plan markers (message headers, no ROS master).
 laam_add_gtest(test_msg_conversions SOURCES unit/ros_support/test_msg_conversions.cpp LIBS laam_ros_support)
+laam_add_gtest(test_msg_checks SOURCES unit/ros_support/test_msg_checks.cpp LIBS laam_ros_support)
 laam_add_gtest(test_experiment SOURCES unit/cell/test_experiment.cpp unit/report/test_experiment_report.cpp
   LIBS laam_core)
 laam_add_gtest(test_build_figures SOURCES unit/report/test_build_figures.cpp LIBS laam_core)
@@ -129,6 +130,9 @@ laam_add_rostest_gtest(test_bridge_chain integration/bridge_chain.test
 # Twin + scanner emulator + assembler in one manager, scripted robot.
 laam_add_rostest_gtest(test_sensing_chain integration/sensing_chain.test
   SOURCES integration/test_sensing_chain.cpp LIBS laam_core)
+# Malformed PointCloud2 / JointState / ToolPath / HeightMap sent to a running manager.
+laam_add_rostest_gtest(test_malformed_inputs integration/malformed_inputs.test
+  SOURCES integration/test_malformed_inputs.cpp)
 laam_add_rostest_gtest(test_correction_planner_node integration/correction_planner.test
   SOURCES integration/test_correction_planner_node.cpp LIBS laam_core)
 # The whole closed loop on the simulated cell (cell.launch).

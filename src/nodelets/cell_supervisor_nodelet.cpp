@@ -8,6 +8,7 @@
 //   ~scan_now                        std_srvs/Trigger: one scan pass now (idle only)
 //   ~plan_now                        std_srvs/Trigger: plan the last scan at the current height
 //   ~execute_correction              std_srvs/Trigger: run the last planned correction (idle only)
+//   ~cancel_manual                   std_srvs/Trigger: stop a running manual scan or correction (laser off)
 // Uses: the bridge's ExecuteProgram action (~bridge_action), the assembler's ~start / ~stop and
 // its cloud (~scan_topic), the planner's ~plan_at, and in simulation the twin's ~reset and height
 // map (volume error against the nominal part). Parameters: docs/cell.md (SI units).
@@ -27,7 +28,9 @@
 #include "laam_correction/cell/build_progress.hpp"
 #include "laam_correction/cell/build_record.hpp"
 #include "laam_correction/cell/operation_gate.hpp"
+#include "laam_correction/io/atomic_write.hpp"
 #include "ros_support/cell_clients.hpp"
+#include "ros_support/msg_checks.hpp"
 #include "ros_support/msg_conversions.hpp"
 
 namespace laam_correction {
@@ -66,7 +69,12 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     pnh.param("connect_timeout", c.connect_timeout, 10.0);  // s (wall), for the bridge action server
     pnh.param("program_timeout", c.program_timeout, 0.0);   // s (wall) per program, 0 = none
     pnh.param("measure_after_correction", config_.measure_after_correction, true);
-    pnh.param("max_cycles", config_.max_cycles, 100);
+    pnh.param("max_cycles", config_.max_cycles, 100);                 // count; goals needing more cycles are rejected
+    pnh.param("max_layers", config_.max_layers, config_.max_layers);  // count of nominal layers per goal
+    pnh.param<std::string>("parts_dir", config_.parts_dir, "");       // goal part files only from here ("" = none)
+    int max_part_bytes = static_cast<int>(config_.max_part_file_bytes);
+    pnh.param("max_part_file_size", max_part_bytes, max_part_bytes);  // bytes
+    config_.max_part_file_bytes = static_cast<std::uintmax_t>(std::max(0, max_part_bytes));
     // Nominal layers (Table 1).
     laam::NominalPathParams& nominal = config_.nominal;
     pnh.param("hatch_spacing", nominal.zigzag.dx, nominal.zigzag.dx);          // m
@@ -82,13 +90,18 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
 
     clients_ = std::make_unique<CellClients>(
         nh, c, [this] { return cancelRequested(); }, getName());
-    services_.push_back(pnh.advertiseService("pause", &CellSupervisorNodelet::onPause, this));
-    services_.push_back(pnh.advertiseService("resume", &CellSupervisorNodelet::onResume, this));
-    services_.push_back(pnh.advertiseService("scan_now", &CellSupervisorNodelet::onScanNow, this));
-    services_.push_back(pnh.advertiseService("plan_now", &CellSupervisorNodelet::onPlanNow, this));
-    services_.push_back(pnh.advertiseService("execute_correction", &CellSupervisorNodelet::onExecuteCorrection, this));
+    // Every callback guarded: an exception is reported, not the end of the cell's manager.
+    using Trigger = std_srvs::Trigger;
+    for (const auto& [name, f] : {std::pair{"pause", &CellSupervisorNodelet::onPause},
+                                  {"resume", &CellSupervisorNodelet::onResume},
+                                  {"scan_now", &CellSupervisorNodelet::onScanNow},
+                                  {"plan_now", &CellSupervisorNodelet::onPlanNow},
+                                  {"execute_correction", &CellSupervisorNodelet::onExecuteCorrection},
+                                  {"cancel_manual", &CellSupervisorNodelet::onCancelManual}})
+      services_.push_back(
+          pnh.advertiseService<Trigger::Request, Trigger::Response>(name, guarded(getName() + ": ~" + name, f, this)));
     server_ = std::make_unique<BuildServer>(
-        nh, "/laam/build", [this](const BuildPartGoalConstPtr& g) { onBuild(g); }, false);
+        nh, "/laam/build", [this](const BuildPartGoalConstPtr& g) { onBuildGuarded(g); }, false);
     server_->start();
     NODELET_INFO("CellSupervisor: /laam/build ready; builds are recorded under %s; bridge %s, twin %s",
                  output_root_.c_str(), c.bridge_action.c_str(),
@@ -96,20 +109,60 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
   }
 
   bool cancelRequested() const {
-    return shutdown_ || (server_ && server_->isActive() && server_->isPreemptRequested());
+    return shutdown_ || manual_cancel_ || (server_ && server_->isActive() && server_->isPreemptRequested());
+  }
+
+  // A manual step that moves the robot: ~cancel_manual cancels it like a build's cancel.
+  std::string cancellable(const std::function<std::string()>& step) {
+    manual_cancel_ = false;
+    manual_moving_ = true;
+    struct Done {
+      CellSupervisorNodelet& n;
+      ~Done() { n.manual_moving_ = false, n.manual_cancel_ = false; }
+    } done{*this};
+    return step();
+  }
+  bool onCancelManual(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    res.success = manual_moving_;
+    if (res.success) manual_cancel_ = true;
+    res.message = res.success ? "cancelling the manual step: the robot stops with the laser off"
+                              : "no manual scan or correction is running";
+    return true;
   }
 
   // ---- the build action -------------------------------------------------------------------
 
+  // An exception out of the action's thread would end the manager: stop the robot (laser off)
+  // and abort the goal with the reason instead.
+  void onBuildGuarded(const BuildPartGoalConstPtr& goal) {
+    std::string why;
+    try {
+      return onBuild(goal);
+    } catch (const std::exception& e) {
+      why = e.what();
+    } catch (...) {
+      why = "unknown exception";
+    }
+    reportCallbackError(getName() + ": build", why);
+    runGuarded(getName() + ": build", [&] { clients_->stopRunningProgram(); });
+    if (server_->isActive()) {
+      BuildPartResult result;
+      result.message = "build failed: " + why;
+      server_->setAborted(result, result.message);
+    }
+  }
+
   void onBuild(const BuildPartGoalConstPtr& goal) {
     BuildPartResult result;
+    // "goal rejected: ..." before anything moved; "build failed: ..." once the build had begun.
     auto abort = [&](const std::string& why) {
       result.success = false;
       result.message = why;
       NODELET_ERROR("build: %s", why.c_str());
       server_->setAborted(result, why);
     };
-    if (!gate_.beginBuild()) return abort("another operation is running");
+    auto reject = [&](const std::string& why) { abort("goal rejected: " + why); };
+    if (!gate_.beginBuild()) return reject("another operation is running");
     struct Idle {
       laam::OperationGate& g;
       ~Idle() { g.endBuild(); }
@@ -136,16 +189,18 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     try {
       b = laam::prepareBuild(fromGoalMsg(*goal), config_, st);
     } catch (const laam::BuildGoalError& e) {
-      return abort(e.what());
+      return reject(e.what());
     }
     const double h = b.spec.layer_height, total = b.spec.total_height;
     std::unique_ptr<laam::BuildRecord> record;
     try {
       record = std::make_unique<laam::BuildRecord>(output_root_, b.info, laam::buildFolderTimestamp());
       // The build's own copy of the part, in metres: what the planner slices.
-      laam::writeStl(record->dir() + "/part.stl", b.soup, laam::StlFormat::Binary);
+      laam::writeFileAtomicallyWith(record->dir() + "/part.stl", [&](const std::string& tmp) {
+        laam::writeStl(tmp, b.soup, laam::StlFormat::Binary);
+      });
     } catch (const std::exception& e) {
-      return abort(std::string("cannot create the build folder: ") + e.what());
+      return abort(std::string("build failed: cannot create the build folder: ") + e.what());
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -157,7 +212,7 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
     try {
       clients_->resetTwin(goal->seed);  // simulation: a fresh substrate with the goal's powder-flow seed
     } catch (const std::exception& e) {
-      return abort(e.what());
+      return abort(std::string("build failed: ") + e.what());
     }
 
     RosCell cell(*clients_, record.get(), b.part->min(), b.part->max(), record->dir() + "/part.stl");
@@ -242,13 +297,15 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
   bool onScanNow(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
     return reply(gate_.manual("scan", server_->isActive(),
                               [&] {
-                                ros::Time stamp;
-                                std::unique_lock<std::mutex> lock(mutex_);
-                                const double top = last_top_;
-                                const laam::Point3 lo = part_lo_, hi = part_hi_;
-                                lock.unlock();
-                                auto cloud = clients_->scanPart("manual", lo, hi, top, nullptr, 0, &stamp);
-                                return "scanned " + std::to_string(cloud->size()) + " points";
+                                return cancellable([&] {
+                                  ros::Time stamp;
+                                  std::unique_lock<std::mutex> lock(mutex_);
+                                  const double top = last_top_;
+                                  const laam::Point3 lo = part_lo_, hi = part_hi_;
+                                  lock.unlock();
+                                  auto cloud = clients_->scanPart("manual", lo, hi, top, nullptr, 0, &stamp);
+                                  return "scanned " + std::to_string(cloud->size()) + " points";
+                                });
                               }),
                  res);
   }
@@ -274,8 +331,10 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
                                 const ToolPathConstPtr path = clients_->lastPlannedPath();
                                 if (!path || path->segments.empty())
                                   throw std::runtime_error("there is no planned correction");
-                                clients_->runProgram(*path, "manual correction", nullptr, 0);
-                                return std::string("correction executed");
+                                return cancellable([&] {
+                                  clients_->runProgram(*path, "manual correction", nullptr, 0);
+                                  return std::string("correction executed");
+                                });
                               }),
                  res);
   }
@@ -287,6 +346,7 @@ class CellSupervisorNodelet : public nodelet::Nodelet {
   std::vector<ros::ServiceServer> services_;
   laam::OperationGate gate_;
   std::atomic<bool> shutdown_{false};
+  std::atomic<bool> manual_moving_{false}, manual_cancel_{false};  // a manual scan / correction runs; cancel it
 
   std::mutex mutex_;  // guards what follows: the last build's part, for the manual steps
   std::string part_path_;

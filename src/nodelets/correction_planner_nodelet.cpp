@@ -31,6 +31,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <boost/thread/recursive_mutex.hpp>
+#include <cmath>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -39,6 +40,7 @@
 #include "laam_correction/cad/stl_slicer.hpp"
 #include "laam_correction/planner/correction_planner.hpp"
 #include "laam_correction/planner/deposition_region.hpp"
+#include "ros_support/msg_checks.hpp"
 #include "ros_support/msg_conversions.hpp"
 #include "ros_support/plan_markers.hpp"
 
@@ -84,15 +86,24 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
     markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("/laam/plan/markers", 1);
 
     reconfigure_ = std::make_unique<dynamic_reconfigure::Server<CorrectionPlannerConfig>>(reconfigure_mutex_, pnh);
-    reconfigure_->setCallback([this](CorrectionPlannerConfig& c, uint32_t) { onReconfigure(c); });
+    reconfigure_->setCallback([this](CorrectionPlannerConfig& c, uint32_t) {
+      runGuarded(getName() + ": reconfigure", [&] { onReconfigure(c); });
+    });
 
     height_sub_ = pnh.subscribe<std_msgs::Float64>("nominal_height", 1, [this](const std_msgs::Float64ConstPtr& m) {
+      if (!std::isfinite(m->data)) return reportCallbackError(getName() + ": ~nominal_height", "not finite, ignored");
       std::lock_guard<std::mutex> lock(mutex_);
       nominal_height_ = m->data;
     });
-    scan_sub_ = nh.subscribe("/laam/scan/cloud", 1, &CorrectionPlannerNodelet::onScan, this);
-    plan_srv_ = pnh.advertiseService("plan", &CorrectionPlannerNodelet::onPlanService, this);
-    plan_at_srv_ = pnh.advertiseService("plan_at", &CorrectionPlannerNodelet::onPlanAt, this);
+    // Every callback guarded: an exception is reported, not the end of the cell's manager.
+    const std::string n = getName();
+    scan_sub_ = nh.subscribe<sensor_msgs::PointCloud2>("/laam/scan/cloud", 1,
+                                                       guarded(n + ": scan", &CorrectionPlannerNodelet::onScan, this));
+    plan_srv_ = pnh.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+        "plan", guarded(n + ": ~plan", &CorrectionPlannerNodelet::onPlanService, this));
+    plan_at_srv_ =
+        pnh.advertiseService<laam_correction::PlanCorrection::Request, laam_correction::PlanCorrection::Response>(
+            "plan_at", guarded(n + ": ~plan_at", &CorrectionPlannerNodelet::onPlanAt, this));
   }
 
   bool onPlanAt(laam_correction::PlanCorrection::Request& req, laam_correction::PlanCorrection::Response& res) {
@@ -248,6 +259,8 @@ class CorrectionPlannerNodelet : public nodelet::Nodelet {
     }
     if (!has_x || !has_y || !has_z) return fail("scan has no x, y, z fields");
 
+    // fromROSMsg copies width x height x point_step bytes: a shorter data would be read past its end.
+    if (const std::string why = checkPointCloud2(*msg, {"x", "y", "z"}); !why.empty()) return fail(why);
     laam::Cloud cloud;
     pcl::fromROSMsg(*msg, cloud);
     laam::CorrectionPlan result;

@@ -23,10 +23,12 @@
 #include <cstdio>
 #include <deque>
 #include <mutex>
+#include <optional>
 #include <pluginlib/class_list_macros.hpp>
 #include <sstream>
 
 #include "laam_correction/sensing/hand_eye.hpp"
+#include "ros_support/msg_checks.hpp"
 
 namespace laam_correction {
 
@@ -70,18 +72,33 @@ class HandEyeAssemblerNodelet : public nodelet::Nodelet {
     }
     cloud_pub_ =
         nh.advertise<sensor_msgs::PointCloud2>(pnh.param<std::string>("output_topic", "/laam/scan/cloud"), 1, true);
-    profile_sub_ = nh.subscribe(pnh.param<std::string>("input_topic", "/scancontrol_pointcloud"), 4000,
-                                &HandEyeAssemblerNodelet::onProfile, this);
+    // Every callback guarded: an exception is reported, not the end of the cell's manager.
+    const std::string n = getName();
+    profile_sub_ =
+        nh.subscribe<sensor_msgs::PointCloud2>(pnh.param<std::string>("input_topic", "/scancontrol_pointcloud"), 4000,
+                                               guarded(n + ": profile", &HandEyeAssemblerNodelet::onProfile, this));
     if (pnh.param("use_scan_trigger", false))
-      state_sub_ = nh.subscribe(pnh.param<std::string>("robot_state_topic", "/laam/robot/state"), 100,
-                                &HandEyeAssemblerNodelet::onState, this);
-    start_srv_ = pnh.advertiseService("start", &HandEyeAssemblerNodelet::onStart, this);
-    stop_srv_ = pnh.advertiseService("stop", &HandEyeAssemblerNodelet::onStop, this);
-    timer_ = nh.createTimer(ros::Duration(pnh.param("process_period", 0.01)), &HandEyeAssemblerNodelet::onTimer, this);
+      state_sub_ = nh.subscribe<laam_correction::RobotState>(
+          pnh.param<std::string>("robot_state_topic", "/laam/robot/state"), 100,
+          guarded(n + ": robot state", &HandEyeAssemblerNodelet::onState, this));
+    start_srv_ = pnh.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+        "start", guarded(n + ": ~start", &HandEyeAssemblerNodelet::onStart, this));
+    stop_srv_ = pnh.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+        "stop", guarded(n + ": ~stop", &HandEyeAssemblerNodelet::onStop, this));
+    timer_ = nh.createTimer(ros::Duration(pnh.param("process_period", 0.01)),
+                            guarded(n + ": timer", &HandEyeAssemblerNodelet::onTimer, this));
   }
 
   void onProfile(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+    // Checked before anything reads it: a layout that does not fit its data is read past its end.
+    const std::string why = checkPointCloud2(*msg, {"x", "y", "z"});
     std::lock_guard<std::mutex> lock(mutex_);
+    if (!why.empty()) {
+      ++profiles_refused_;
+      NODELET_ERROR_THROTTLE(1.0, "HandEyeAssembler: profile refused (%lu so far): %s",
+                             (unsigned long)profiles_refused_, why.c_str());
+      return;
+    }
     if (!assembler_->running()) return;
     pending_.push_back({msg, ros::WallTime::now()});
   }
@@ -92,15 +109,21 @@ class HandEyeAssemblerNodelet : public nodelet::Nodelet {
       const auto& item = pending_.front();
       const sensor_msgs::PointCloud2::ConstPtr& msg = item.msg;
       std::string err;
+      std::optional<laam::Pose> T;
       if (buffer_->canTransform(target_frame_, flange_frame_, msg->header.stamp, ros::Duration(0), &err)) {
-        const laam::Pose T =
-            tf2::transformToEigen(buffer_->lookupTransform(target_frame_, flange_frame_, msg->header.stamp));
+        try {
+          T = tf2::transformToEigen(buffer_->lookupTransform(target_frame_, flange_frame_, msg->header.stamp));
+        } catch (const tf2::TransformException& e) {  // the buffer moved on since canTransform
+          err = e.what();
+        }
+      }
+      if (T) {
         points_.clear();
         if (!readProfile(*msg, points_)) {
           NODELET_ERROR_THROTTLE(5.0, "HandEyeAssembler: profile without float32 x/z fields: counted as no-pose drop");
           assembler_->dropProfileNoPose(msg->width * msg->height, msg->header.stamp.toSec());
         } else {
-          assembler_->addProfile(points_, T, msg->header.stamp.toSec());
+          assembler_->addProfile(points_, *T, msg->header.stamp.toSec());
         }
       } else if (flush || (ros::WallTime::now() - item.received).toSec() > tf_timeout_) {
         assembler_->dropProfileNoPose(msg->width * msg->height, msg->header.stamp.toSec());
@@ -200,8 +223,8 @@ class HandEyeAssemblerNodelet : public nodelet::Nodelet {
     s << "{\"points_kept\": " << c.points_kept << ", \"points_received\": " << c.points_received
       << ", \"points_invalid\": " << c.points_invalid << ", \"points_out_of_range\": " << c.points_out_of_range
       << ", \"profiles\": " << c.profiles << ", \"profiles_assembled\": " << c.profiles_assembled
-      << ", \"profiles_no_tf\": " << c.profiles_no_tf << ", \"pcd\": \"" << pcd << "\", \"json\": \"" << json
-      << "\", \"write_error\": \"" << write_error << "\"}";
+      << ", \"profiles_no_tf\": " << c.profiles_no_tf << ", \"profiles_refused\": " << profiles_refused_
+      << ", \"pcd\": \"" << pcd << "\", \"json\": \"" << json << "\", \"write_error\": \"" << write_error << "\"}";
     *message = s.str();
     if (c.profiles_no_tf > 0)
       NODELET_WARN("HandEyeAssembler: %lu of %lu profiles dropped without tf", (unsigned long)c.profiles_no_tf,
@@ -238,6 +261,7 @@ class HandEyeAssemblerNodelet : public nodelet::Nodelet {
   std::vector<laam::SensorPoint> points_;
   bool trigger_ = false;
   unsigned scan_index_ = 0;
+  std::size_t profiles_refused_ = 0;  // malformed profiles refused at the door (since start)
 };
 
 }  // namespace laam_correction

@@ -28,6 +28,7 @@
 
 #include "laam_correction/twin/deposition_twin.hpp"
 #include "laam_correction/twin/twin_follower.hpp"
+#include "ros_support/msg_checks.hpp"
 
 namespace laam_correction {
 
@@ -84,21 +85,30 @@ class ProcessTwinNodelet : public nodelet::Nodelet {
     cloud_pub_ =
         nh.advertise<sensor_msgs::PointCloud2>(pnh.param<std::string>("cloud_topic", "/laam/twin/cloud"), 1, true);
     // Deep queues: every joint state and laser event counts (in-process from the bridge, zero-copy).
-    state_sub_ = nh.subscribe(pnh.param<std::string>("robot_state_topic", "/laam/robot/state"), 1000,
-                              &ProcessTwinNodelet::onState, this);
+    // Every callback guarded: an exception is reported, not the end of the cell's manager.
+    const std::string n = getName();
+    state_sub_ = nh.subscribe<laam_correction::RobotState>(
+        pnh.param<std::string>("robot_state_topic", "/laam/robot/state"), 1000,
+        guarded(n + ": robot state", &ProcessTwinNodelet::onState, this));
     if (source == "joint_states") {
-      joint_sub_ = nh.subscribe(pnh.param<std::string>("joint_states_topic", "/joint_states"), 5000,
-                                &ProcessTwinNodelet::onJoints, this, ros::TransportHints().tcpNoDelay());
+      joint_sub_ =
+          nh.subscribe<sensor_msgs::JointState>(pnh.param<std::string>("joint_states_topic", "/joint_states"), 5000,
+                                                guarded(n + ": joint states", &ProcessTwinNodelet::onJoints, this),
+                                                ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
     } else {
       // Latest transform at sample_rate: for setups without joint states (tests, other robots).
       buffer_.reset(new tf2_ros::Buffer(ros::Duration(30.0)));
       listener_.reset(new tf2_ros::TransformListener(*buffer_, nh));
       sample_timer_ = nh.createTimer(ros::Duration(1.0 / pnh.param("sample_rate", 250.0)),  // Hz
-                                     &ProcessTwinNodelet::onSample, this);
+                                     guarded(n + ": tf sample", &ProcessTwinNodelet::onSample, this));
     }
-    error_srv_ = pnh.advertiseService("get_volume_error", &ProcessTwinNodelet::onVolumeError, this);
-    reset_srv_ = pnh.advertiseService("reset", &ProcessTwinNodelet::onReset, this);
-    publish_timer_ = nh.createTimer(ros::Duration(1.0 / publish_rate), &ProcessTwinNodelet::onPublish, this);
+    using Trigger = std_srvs::Trigger;
+    error_srv_ = pnh.advertiseService<Trigger::Request, Trigger::Response>(
+        "get_volume_error", guarded(n + ": ~get_volume_error", &ProcessTwinNodelet::onVolumeError, this));
+    reset_srv_ = pnh.advertiseService<Trigger::Request, Trigger::Response>(
+        "reset", guarded(n + ": ~reset", &ProcessTwinNodelet::onReset, this));
+    publish_timer_ = nh.createTimer(ros::Duration(1.0 / publish_rate),
+                                    guarded(n + ": publish", &ProcessTwinNodelet::onPublish, this));
     publishMap(ros::Time::now());
     NODELET_INFO("ProcessTwin: %d x %d cells of %.3g m in '%s', following '%s'", initial_.width, initial_.height, res,
                  frame_.c_str(), tcp_frame_.c_str());
@@ -142,7 +152,11 @@ class ProcessTwinNodelet : public nodelet::Nodelet {
   }
 
   void onJoints(const sensor_msgs::JointState::ConstPtr& msg) {
-    if (msg->name.size() != msg->position.size()) return;
+    const std::string why = checkJointState(*msg);
+    if (!why.empty()) {
+      NODELET_ERROR_THROTTLE(1.0, "ProcessTwin: joint state refused: %s", why.c_str());
+      return;
+    }
     std::lock_guard<std::mutex> lock(mutex_);
     for (std::size_t i = 0; i < msg->name.size(); ++i) {
       auto it = joint_values_.find(msg->name[i]);

@@ -22,6 +22,7 @@
 #include <pluginlib/class_list_macros.hpp>
 
 #include "laam_correction/sensing/scanner_model.hpp"
+#include "ros_support/msg_checks.hpp"
 
 namespace laam_correction {
 
@@ -78,28 +79,37 @@ class ScannerEmulatorNodelet : public nodelet::Nodelet {
     buffer_.reset(new tf2_ros::Buffer(ros::Duration(30.0)));
     listener_.reset(new tf2_ros::TransformListener(*buffer_, nh));
     pub_ = nh.advertise<sensor_msgs::PointCloud2>(topic_, 100);
-    map_sub_ = nh.subscribe(pnh.param<std::string>("height_map_topic", "/laam/twin/height_map"), 1,
-                            &ScannerEmulatorNodelet::onMap, this);
-    get_srv_ = pnh.advertiseService("get_resolution", &ScannerEmulatorNodelet::onGet, this);
-    set_srv_ = pnh.advertiseService("set_resolution", &ScannerEmulatorNodelet::onSet, this);
-    avail_srv_ = pnh.advertiseService("get_available_resolutions", &ScannerEmulatorNodelet::onAvail, this);
+    // Every callback guarded: an exception is reported, not the end of the cell's manager.
+    const std::string n = getName();
+    map_sub_ =
+        nh.subscribe<laam_correction::HeightMap>(pnh.param<std::string>("height_map_topic", "/laam/twin/height_map"), 1,
+                                                 guarded(n + ": height map", &ScannerEmulatorNodelet::onMap, this));
+    get_srv_ = pnh.advertiseService<laam_correction::GetResolution::Request, laam_correction::GetResolution::Response>(
+        "get_resolution", guarded(n + ": ~get_resolution", &ScannerEmulatorNodelet::onGet, this));
+    set_srv_ = pnh.advertiseService<laam_correction::SetResolution::Request, laam_correction::SetResolution::Response>(
+        "set_resolution", guarded(n + ": ~set_resolution", &ScannerEmulatorNodelet::onSet, this));
+    avail_srv_ = pnh.advertiseService<laam_correction::GetAvailableResolutions::Request,
+                                      laam_correction::GetAvailableResolutions::Response>(
+        "get_available_resolutions",
+        guarded(n + ": ~get_available_resolutions", &ScannerEmulatorNodelet::onAvail, this));
     // Hardware trigger (the scanCONTROL's trigger input wired to the controller's scan-trigger
     // output): profiles only while RobotState.scan_trigger is on, from its switch-on stamp to
     // its switch-off stamp. Off: free-running, as the driver's default.
     pnh.param("external_trigger", external_trigger_, false);
     if (external_trigger_)
-      state_sub_ = nh.subscribe(pnh.param<std::string>("robot_state_topic", "/laam/robot/state"), 100,
-                                &ScannerEmulatorNodelet::onState, this);
-    timer_ = nh.createTimer(ros::Duration(period), &ScannerEmulatorNodelet::onTimer, this);
+      state_sub_ = nh.subscribe<laam_correction::RobotState>(
+          pnh.param<std::string>("robot_state_topic", "/laam/robot/state"), 100,
+          guarded(n + ": robot state", &ScannerEmulatorNodelet::onState, this));
+    timer_ = nh.createTimer(ros::Duration(period), guarded(n + ": timer", &ScannerEmulatorNodelet::onTimer, this));
     NODELET_INFO("ScannerEmulator %s: %d points at %.0f Hz on %s (frame %s)", serial_.c_str(), p.resolution, rate_,
                  topic_.c_str(), frame_.c_str());
   }
 
   void onMap(const laam_correction::HeightMap::ConstPtr& msg) {
-    if (msg->width == 0 || msg->height == 0 || msg->data.size() != std::size_t(msg->width) * msg->height ||
-        !(msg->resolution > 0)) {
-      NODELET_ERROR_THROTTLE(5.0, "ScannerEmulator: ignoring inconsistent height map (%u x %u, %zu values)", msg->width,
-                             msg->height, msg->data.size());
+    // NaN in the map threw in the height field (the whole manager went down): refused here.
+    const std::string why = checkHeightMap(*msg);
+    if (!why.empty()) {
+      NODELET_ERROR_THROTTLE(1.0, "ScannerEmulator: height map refused, the last good one is kept: %s", why.c_str());
       return;
     }
     std::lock_guard<std::mutex> lock(mutex_);

@@ -10,6 +10,7 @@
 
 #include "laam_correction/PlanCorrection.h"
 #include "laam_correction/cell/build_progress.hpp"
+#include "ros_support/msg_checks.hpp"
 #include "ros_support/msg_conversions.hpp"
 
 namespace laam_correction {
@@ -31,16 +32,23 @@ CellClients::CellClients(const ros::NodeHandle& nh, const CellClientParams& para
   if (!p_.twin_ns.empty()) {
     twin_reset_ = nh_.serviceClient<std_srvs::Trigger>(p_.twin_ns + "/reset");
     map_sub_ = nh_.subscribe<HeightMap>(p_.height_map_topic, 1, [this](const HeightMapConstPtr& m) {
+      if (const std::string why = checkHeightMap(*m); !why.empty())
+        return reportCallbackError(log_name_ + ": height map refused", why);
       std::lock_guard<std::mutex> lock(mutex_);
       last_map_ = m;
     });
   }
+  // Checked here so that scanPart() and lastPlannedPath() only ever hand out well-formed ones.
   scan_sub_ =
       nh_.subscribe<sensor_msgs::PointCloud2>(p_.scan_topic, 1, [this](const sensor_msgs::PointCloud2ConstPtr& m) {
+        if (const std::string why = checkPointCloud2(*m, {"x", "y", "z"}); !why.empty())
+          return reportCallbackError(log_name_ + ": scan refused", why);
         std::lock_guard<std::mutex> lock(mutex_);
         last_scan_ = m;
       });
   plan_sub_ = nh_.subscribe<ToolPath>("/laam/plan/toolpath", 1, [this](const ToolPathConstPtr& m) {
+    if (const std::string why = checkToolPath(*m); !why.empty())
+      return reportCallbackError(log_name_ + ": tool path refused", why);
     std::lock_guard<std::mutex> lock(mutex_);
     last_plan_ = m;
   });
