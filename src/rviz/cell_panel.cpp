@@ -23,7 +23,8 @@ namespace laam_correction {
 
 namespace {
 
-const char* const kTriggerServices[] = {"pause", "resume", "scan_now", "plan_now", "execute_correction"};
+const char* const kTriggerServices[] = {"pause",        "resume", "scan_now", "plan_now", "execute_correction",
+                                        "cancel_manual"};
 
 // Defaults: the core library's (paper / authors') values, SI.
 std::vector<PlannerParamDef> plannerParams() {
@@ -194,7 +195,7 @@ void CellPanel::updateEnabled() {
   run.start = ros_ok_ && server_connected_ && !active;
   run.pause = ros_ok_ && active && !paused_ && has("pause");
   run.resume = ros_ok_ && active && paused_ && has("resume");
-  run.cancel = active;
+  run.cancel = active || (manualMoving() && has("cancel_manual"));
   run.settings_editable = !goal_active_;
   run.supervisor_running = server_connected_;
   build_->setControls(run);
@@ -245,7 +246,17 @@ void CellPanel::onStart() {
   updateEnabled();
 }
 
+// A manual scan or correction moves the robot (and the correction switches the laser on).
+bool CellPanel::manualMoving() const {
+  return pending_calls_.count(std::string(kSupervisorNs) + "scan_now") ||
+         pending_calls_.count(std::string(kSupervisorNs) + "execute_correction");
+}
+
 void CellPanel::onCancel() {
+  if (!goal_active_ && !foreign_active_ && manualMoving()) {
+    callTrigger("cancel_manual", "cancel the manual step");
+    return;
+  }
   if (!goal_active_ && foreign_active_) {
     const actionlib_msgs::GoalID id = foreign_goal_;
     onRosThread([this, id] { cancel_pub_.publish(id); });

@@ -1,7 +1,7 @@
 // RViz operator panel for the LAAM cell (issue 6, section 2).
 //
 // Drives the /laam/build action (BuildPart), the supervisor's std_srvs/Trigger services
-// (/laam/supervisor/{pause,resume,scan_now,plan_now,execute_correction}) and the correction
+// (/laam/supervisor/{pause,resume,scan_now,plan_now,execute_correction,cancel_manual}) and the correction
 // planner's dynamic_reconfigure server (/laam/correction_planner), and shows the build's
 // feedback, /laam/plan/report and /laam/robot/state. See docs/operator_panel.md.
 //
@@ -86,6 +86,8 @@ class CellPanel : public rviz::Panel {
   void onPoll();
 
  private:
+  /// A manual scan or correction call is under way (Cancel then calls ~cancel_manual).
+  bool manualMoving() const;
   using Client = actionlib::SimpleActionClient<laam_correction::BuildPartAction>;
 
   QWidget* buildUi();

@@ -83,12 +83,26 @@ class FakeSupervisor {
     server_.reset();
   }
 
-  void advertiseServices() {
-    for (const char* s : {"pause", "resume", "scan_now", "plan_now", "execute_correction"}) {
+  // slow_scan: ~scan_now runs until ~cancel_manual is called (a long manual step).
+  void advertiseServices(bool slow_scan = false) {
+    for (const char* s : {"pause", "resume", "scan_now", "plan_now", "execute_correction", "cancel_manual"}) {
       const std::string name = s;
       services_.push_back(nh_.advertiseService<std_srvs::TriggerRequest, std_srvs::TriggerResponse>(
           std::string("/laam/supervisor/") + name,
-          [this, name](std_srvs::TriggerRequest&, std_srvs::TriggerResponse& res) {
+          [this, name, slow_scan](std_srvs::TriggerRequest&, std_srvs::TriggerResponse& res) {
+            if (name == "cancel_manual") manual_cancel_ = true;
+            if (name == "scan_now" && slow_scan) {
+              {
+                std::lock_guard<std::mutex> lock(mutex_);
+                calls_.push_back(name);
+              }
+              const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+              while (!manual_cancel_ && std::chrono::steady_clock::now() < end)
+                std::this_thread::sleep_for(std::chrono::milliseconds(10));
+              res.success = false;
+              res.message = manual_cancel_ ? "cancelled during scan: stopped with the laser off" : "not cancelled";
+              return true;
+            }
             std::lock_guard<std::mutex> lock(mutex_);
             calls_.push_back(name);
             res.success = name != "plan_now";  // refuse one, to see the refusal reported
@@ -116,6 +130,7 @@ class FakeSupervisor {
   }
   std::atomic<bool> finish_{false};
   std::atomic<bool> preempted_{false};
+  std::atomic<bool> manual_cancel_{false};
 
  private:
   void execute(const laam_correction::BuildPartGoalConstPtr& g) {
@@ -276,6 +291,25 @@ TEST(CellPanel, CallsSupervisorServicesAndReportsRefusals) {
   ASSERT_TRUE(waitFor([&] { return enabled(p, "scan_now"); }));
   child<QPushButton>(p, "scan_now")->click();
   EXPECT_TRUE(waitFor([&] { return sup.called("scan_now") && logText(p).contains("scan now done"); }));
+  panel.reset();
+}
+
+TEST(CellPanel, CancelsAManualStep) {
+  // A manual scan (or correction) runs outside any build: Cancel stops it through ~cancel_manual.
+  FakeSupervisor sup;
+  sup.startAction();
+  sup.advertiseServices(/*slow_scan=*/true);
+  auto panel = std::make_unique<CellPanel>();
+  QWidget* p = panel.get();
+  ASSERT_TRUE(waitFor([&] { return enabled(p, "scan_now"); })) << logText(p).toStdString();
+  EXPECT_FALSE(enabled(p, "cancel"));  // nothing runs
+  child<QPushButton>(p, "scan_now")->click();
+  ASSERT_TRUE(waitFor([&] { return sup.called("scan_now") && enabled(p, "cancel"); })) << logText(p).toStdString();
+  child<QPushButton>(p, "cancel")->click();
+  ASSERT_TRUE(waitFor([&] { return logText(p).contains("scan now refused: cancelled during scan"); }))
+      << logText(p).toStdString();
+  EXPECT_TRUE(sup.called("cancel_manual"));
+  EXPECT_TRUE(waitFor([&] { return !enabled(p, "cancel") && enabled(p, "scan_now"); }));
   panel.reset();
 }
 

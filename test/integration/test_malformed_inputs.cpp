@@ -131,8 +131,8 @@ TEST(MalformedInputs, TheManagerSaysWhyAndStaysUp) {
   EXPECT_NE(trigger.response.message.find("\"profiles_refused\": "), std::string::npos) << trigger.response.message;
   EXPECT_EQ(trigger.response.message.find("\"profiles_refused\": 0,"), std::string::npos) << trigger.response.message;
   ASSERT_TRUE(ros::service::call("/correction_planner/plan", trigger));
-  EXPECT_FALSE(trigger.response.success);
-  EXPECT_NE(trigger.response.message.find("PointCloud2 data has"), std::string::npos) << trigger.response.message;
+  EXPECT_FALSE(trigger.response.success);  // the reason is in the report (logged above)
+  EXPECT_NE(trigger.response.message.find("could not be planned"), std::string::npos) << trigger.response.message;
   ASSERT_TRUE(ros::service::call("/twin/get_volume_error", trigger));
   EXPECT_TRUE(trigger.response.success);
   ASSERT_TRUE(ros::service::call("/supervisor/resume", trigger));  // "the build was not paused"
