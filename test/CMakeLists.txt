@@ -104,7 +104,6 @@ laam_add_gtest(test_interlock_faults SOURCES unit/emulator/test_interlock_faults
 laam_add_gtest(test_build_record SOURCES unit/cell/test_build_record.cpp LIBS laam_core)
 # The ROS-side message conversions and plan markers (message headers, no ROS master).
 laam_add_gtest(test_msg_conversions SOURCES unit/ros_support/test_msg_conversions.cpp LIBS laam_ros_support)
-laam_add_gtest(test_point_cloud_msg SOURCES unit/ros_support/test_point_cloud_msg.cpp LIBS laam_ros_support)
 laam_add_gtest(test_msg_checks SOURCES unit/ros_support/test_msg_checks.cpp LIBS laam_ros_support)
 laam_add_gtest(test_experiment SOURCES unit/cell/test_experiment.cpp unit/report/test_experiment_report.cpp
   LIBS laam_core)

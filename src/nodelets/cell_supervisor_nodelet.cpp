@@ -30,6 +30,7 @@
 #include "laam_correction/cell/operation_gate.hpp"
 #include "laam_correction/io/atomic_write.hpp"
 #include "ros_support/cell_clients.hpp"
+#include "ros_support/guarded.hpp"
 #include "ros_support/msg_checks.hpp"
 #include "ros_support/msg_conversions.hpp"
 

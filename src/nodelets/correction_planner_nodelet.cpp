@@ -40,6 +40,7 @@
 #include "laam_correction/cad/stl_slicer.hpp"
 #include "laam_correction/planner/correction_planner.hpp"
 #include "laam_correction/planner/deposition_region.hpp"
+#include "ros_support/guarded.hpp"
 #include "ros_support/msg_checks.hpp"
 #include "ros_support/msg_conversions.hpp"
 #include "ros_support/plan_markers.hpp"

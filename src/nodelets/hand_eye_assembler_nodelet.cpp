@@ -28,6 +28,7 @@
 #include <sstream>
 
 #include "laam_correction/sensing/hand_eye.hpp"
+#include "ros_support/guarded.hpp"
 #include "ros_support/msg_checks.hpp"
 
 namespace laam_correction {

@@ -28,6 +28,7 @@
 
 #include "laam_correction/twin/deposition_twin.hpp"
 #include "laam_correction/twin/twin_follower.hpp"
+#include "ros_support/guarded.hpp"
 #include "ros_support/msg_checks.hpp"
 
 namespace laam_correction {

@@ -22,6 +22,7 @@
 #include <pluginlib/class_list_macros.hpp>
 
 #include "laam_correction/sensing/scanner_model.hpp"
+#include "ros_support/guarded.hpp"
 #include "ros_support/msg_checks.hpp"
 
 namespace laam_correction {

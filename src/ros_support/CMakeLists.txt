@@ -3,8 +3,8 @@
 # nodelets and into the gtests that round-trip the conversions without a master.
 add_library(laam_ros_support STATIC
   msg_conversions.cpp
-  point_cloud_msg.cpp       # PointCloud2 layout check before conversion
   msg_checks.cpp
+  guarded.cpp
   plan_markers.cpp
   cell_clients.cpp)
 set_target_properties(laam_ros_support PROPERTIES POSITION_INDEPENDENT_CODE ON)
