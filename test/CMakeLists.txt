@@ -71,6 +71,7 @@ laam_add_gtest(test_nominal_paths SOURCES unit/cad/test_nominal_paths.cpp LIBS l
 laam_add_gtest(test_deposition_twin SOURCES unit/twin/test_deposition_twin.cpp LIBS laam_core)
 laam_add_gtest(test_twin_follower SOURCES unit/twin/test_twin_follower.cpp LIBS laam_core)
 laam_add_gtest(test_rapid_twin SOURCES unit/twin/test_rapid_twin.cpp LIBS laam_core)
+laam_add_gtest(test_twin_scan SOURCES unit/twin/test_twin_scan.cpp LIBS laam_core yaml-cpp)
 
 laam_add_gtest(test_scanner_model SOURCES unit/sensing/test_scanner_model.cpp LIBS laam_core)
 laam_add_gtest(test_hand_eye SOURCES unit/sensing/test_hand_eye.cpp LIBS laam_core)
@@ -102,6 +103,7 @@ laam_add_gtest(test_experiment SOURCES unit/cell/test_experiment.cpp unit/report
 laam_add_gtest(test_build_figures SOURCES unit/report/test_build_figures.cpp LIBS laam_core)
 add_dependencies(test_build_figures laam_report)
 laam_add_gtest(test_plan_summary SOURCES unit/report/test_plan_summary.cpp LIBS laam_core)
+laam_add_gtest(test_scan_volume_error SOURCES unit/report/test_scan_volume_error.cpp LIBS laam_core)
 
 # URDF kinematics against ABB's published wrist-centre positions (KDL, no ROS master).
 # (its own main: it takes the URDF path from the command line)

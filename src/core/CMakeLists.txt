@@ -23,7 +23,8 @@ set(LAAM_CORE_TWIN
   twin/deposition_twin.cpp
   twin/twin_follower.cpp
   twin/rapid_twin.cpp
-  twin/synthetic_surface.cpp)
+  twin/synthetic_surface.cpp
+  twin/twin_scan.cpp)
 set(LAAM_CORE_SENSING
   sensing/scanner_model.cpp
   sensing/hand_eye.cpp)
@@ -58,7 +59,8 @@ set(LAAM_CORE_REPORT
   report/build_figures.cpp
   report/experiment_report.cpp
   report/plan_image.cpp
-  report/plan_summary.cpp)
+  report/plan_summary.cpp
+  report/scan_volume_error.cpp)
 set(LAAM_CORE_IO
   io/cloud_io.cpp
   io/polygon_io.cpp
