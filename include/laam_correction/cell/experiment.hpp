@@ -13,8 +13,10 @@
 #include <vector>
 
 #include "laam_correction/cell/build_runner.hpp"
+#include "laam_correction/report/scan_volume_error.hpp"
 #include "laam_correction/twin/deposition_twin.hpp"
 #include "laam_correction/twin/rapid_twin.hpp"
+#include "laam_correction/twin/twin_scan.hpp"
 
 namespace laam {
 
@@ -81,6 +83,7 @@ struct ExperimentConfig {
   RapidMotion rapid_motion;     // the simulated cell's values unless the caller changes them
   DepositionParams deposition;  // the twin (its seed is set from `seed`)
   ExperimentStrategy strategy;
+  TwinScanParams final_scan;  // the final on-machine scan the paper's measure is taken on
 
   static constexpr double kLayerHeight = 0.0005;  // m, h (Table 1)
   static constexpr double kMapHalfSize = 0.020;   // m, the twin's map is +-this in x and y
@@ -96,9 +99,11 @@ const char* experimentBuildName(ExperimentBuild build);
 struct ExperimentRun {
   BuildOutcome outcome;
   std::vector<ExperimentSnapshot> snapshots;
-  HeightGrid final_map;       // empty: the build was not run
-  double volume_error = 0.0;  // m^3, against the nominal block
-  double seconds = 0.0;       // wall time
+  HeightGrid final_map;           // empty: the build was not run
+  double volume_error = 0.0;      // m^3, twin ground truth: sum |z - z_nominal| dA over the whole map
+  double footprint_error = 0.0;   // m^3, twin ground truth inside the nominal footprint only
+  ScanVolumeError paper_measure;  // the paper's measure: the final scan (TwinScanParams) inside the footprint
+  double seconds = 0.0;           // wall time
 };
 
 /// Builds one of the three on a fresh twin; obs sees the build cycle's steps.

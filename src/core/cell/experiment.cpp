@@ -84,7 +84,15 @@ ExperimentRun runExperimentBuild(const ExperimentConfig& cfg, ExperimentBuild bu
   run.outcome = runBuild(spec, cell, obs);
   run.snapshots = cell.snapshots;
   run.final_map = twin.map();
-  run.volume_error = absoluteVolumeError(twin.map(), nominalPrism(section, 0.0, cfg.layers * h));
+  const double top = cfg.layers * h;
+  run.volume_error = absoluteVolumeError(twin.map(), nominalPrism(section, 0.0, top));
+  const double half_block = 0.5 * ExperimentConfig::kBlockSize;
+  const ErrorBreakdown where = volumeErrorBreakdown(twin.map(), half_block, half_block, top);
+  run.footprint_error = where.total() - where.outside;
+  // The paper's measure: the final on-machine scan, as the cell takes it, inside the footprint.
+  const Point3 lo(-half_block, -half_block, 0.0);
+  const AssembledScan final_scan = scanTwin(twin.map(), lo, -lo, top, cfg.final_scan, cfg.seed + 2000);
+  run.paper_measure = scanVolumeError(*final_scan.cloud, {section}, top);
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return run;
 }

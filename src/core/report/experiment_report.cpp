@@ -40,17 +40,16 @@ std::string formatExperimentReport(const ExperimentConfig& cfg, const Experiment
       layers * h * 1e3, layers, h * 1e3, cfg.per_cycle, cfg.seed);
   s += formatText("%-42s %11s %11s %11s %11s %11s\n", "", "paper open", "twin open", "paper corr.", "twin paper",
                   "twin strat.");
-  s += formatText("%-42s %11.1f %11.1f %11.1f %11.1f %11.1f\n", "integrated absolute volume error (mm^3)",
-                  kPaperVolumeErrorOpen * 1e9, volumeMm3(open), kPaperVolumeErrorCorrected * 1e9, volumeMm3(paper),
-                  volumeMm3(strat));
-  auto top = [](const ExperimentRun& r) -> double {
-    return r.final_map.empty()
-               ? NAN
-               : r.volume_error * 1e9 -
-                     volumeErrorBreakdown(r.final_map, kFootprintHalf, kFootprintHalf, 0.016).outside * 1e9;
-  };
-  s += formatText("%-42s %11s %11.1f %11s %11.1f %11.1f\n", "  of it inside the 30 x 30 mm footprint", "-", top(open),
-                  "-", top(paper), top(strat));
+  // The paper's measure first (the final scan inside the footprint), then the twin's ground truth.
+  auto scanned = [](const ExperimentRun& r) { return r.final_map.empty() ? NAN : r.paper_measure.volume * 1e9; };
+  auto inside = [](const ExperimentRun& r) { return r.final_map.empty() ? NAN : r.footprint_error * 1e9; };
+  s += formatText("%-42s %11.1f %11.1f %11.1f %11.1f %11.1f\n", "paper's measure: final scan (mm^3)",
+                  kPaperVolumeErrorOpen * 1e9, scanned(open), kPaperVolumeErrorCorrected * 1e9, scanned(paper),
+                  scanned(strat));
+  s += formatText("%-42s %11s %11.1f %11s %11.1f %11.1f\n", "twin truth, inside the footprint (mm^3)", "-",
+                  inside(open), "-", inside(paper), inside(strat));
+  s += formatText("%-42s %11s %11.1f %11s %11.1f %11.1f\n", "twin truth, whole 40 x 40 mm map (mm^3)", "-",
+                  volumeMm3(open), "-", volumeMm3(paper), volumeMm3(strat));
   auto fh = [&](const ExperimentRun& r) -> double {
     return r.final_map.empty() ? NAN : (r.outcome.final_height - layers * h) * 1e3;
   };
@@ -95,7 +94,11 @@ std::string formatExperimentReport(const ExperimentConfig& cfg, const Experiment
 nlohmann::json experimentSummary(const ExperimentConfig& cfg, const ExperimentResult& res) {
   const double top = cfg.layers * ExperimentConfig::kLayerHeight;
   auto record = [&](const ExperimentRun& r) {
-    nlohmann::json j = {{"volume_error", r.volume_error},
+    nlohmann::json j = {{"paper_measure_volume_error", r.paper_measure.volume},
+                        {"paper_measure_points", r.paper_measure.points_inside},
+                        {"paper_measure_area_per_point", r.paper_measure.area_per_point},
+                        {"volume_error_inside_footprint", r.footprint_error},
+                        {"volume_error", r.volume_error},
                         {"final_height", r.outcome.final_height},
                         {"correction_layers", r.outcome.correction_layers}};
     if (!r.final_map.empty())

@@ -15,6 +15,8 @@ ExperimentRun flatRun(double volume_error) {
   ExperimentRun r;
   r.final_map = makeHeightGrid(-0.02, 0.02, -0.02, 0.02, 1e-3, 0.001);
   r.volume_error = volume_error;
+  r.footprint_error = 0.5 * volume_error;
+  r.paper_measure.volume = 0.25 * volume_error;
   r.outcome.final_height = 0.001;
   CycleRecord c;
   c.cycle = 1;
@@ -43,9 +45,12 @@ TEST(ExperimentReport, TableNamesTheBlockAndEveryShownBuild) {
   EXPECT_EQ(
       t.rfind("\nThe paper's block (30 x 30 x 1 mm, 2 layers of 0.5 mm, scans every 2 layers), twin seed 1\n\n", 0),
       0u);
+  // The paper's measure first, beside the paper's values; the twin's ground truth below it.
   EXPECT_NE(
       t.find(
-          "integrated absolute volume error (mm^3)         1767.6       228.3       334.1         nan       100.0\n"),
+          "paper's measure: final scan (mm^3)              1767.6        57.1       334.1         nan        25.0\n"
+          "twin truth, inside the footprint (mm^3)              -       114.2           -         nan        50.0\n"
+          "twin truth, whole 40 x 40 mm map (mm^3)              -       228.3           -         nan       100.0\n"),
       std::string::npos);
   EXPECT_NE(t.find("\nopen loop: cycle | n_i |"), std::string::npos);
   EXPECT_NE(t.find("\nstrategy: cycle | n_i |"), std::string::npos);
@@ -63,6 +68,8 @@ TEST(ExperimentReport, SummaryHoldsTheOpenLoopColumnsUnlessOnlyTheStrategyWasSho
   EXPECT_FALSE(j.contains("corrected_paper_planner"));
   ASSERT_TRUE(j.contains("corrected_strategy"));
   EXPECT_DOUBLE_EQ(j["corrected_strategy"]["volume_error"].get<double>(), 1e-7);
+  EXPECT_DOUBLE_EQ(j["corrected_strategy"]["volume_error_inside_footprint"].get<double>(), 0.5e-7);
+  EXPECT_DOUBLE_EQ(j["corrected_strategy"]["paper_measure_volume_error"].get<double>(), 0.25e-7);
   EXPECT_TRUE(j["corrected_strategy"].contains("volume_error_outside_footprint"));
   EXPECT_EQ(j["corrected_strategy"]["cycles"].size(), 1u);
   EXPECT_DOUBLE_EQ(j["paper"]["open_loop_volume_error"].get<double>(), 1767.6e-9);
