@@ -1,6 +1,8 @@
 # ProcessTwin (deposition twin) parameters, SI units. Load into the nodelet's private namespace.
-# Model and calibration: docs/sensing_chain.md. "calibrated" = fitted so that the paper's
-# open-loop build (Sec. 4.1) ends with ~1767.6 mm^3 integrated absolute volume error and a saddle.
+# Model: docs/sensing_chain.md; calibration: docs/experiment.md ("The twin recalibrated on the
+# paper's measure"). "fitted" = chosen so that the paper's open-loop build (Sec. 4.1) gives
+# 1767.6 mm^3 on the paper's measure (the final scan inside the footprint) with its saddle;
+# "calibrated" = fitted in an earlier session and kept.
 frame_id: workpiece            # frame of the height map (part origin on the substrate top)
 tcp_frame: laser_tcp           # frame followed from tf (nozzle focus; DESIGN.md)
 robot_state_topic: /laam/robot/state   # laam_correction/RobotState, field laser_on
@@ -14,8 +16,8 @@ y_max: 0.030                   # m
 substrate_z: 0.0               # m, substrate top in workpiece (DESIGN.md: workpiece origin on it)
 powder_mass_flow: 0.00012833   # kg/s = 7.7 g/min (paper Table 1)
 density: 8190.0                # kg/m^3, Inconel 718 (8.19 g/cm^3, Special Metals datasheet)
-catchment_efficiency: 0.52     # dimensionless, powder fraction melted in (calibrated; 0.64 would give
-                               # exactly 0.5 mm layers at 20 mm/s and 1 mm hatch with no heat effect)
+catchment_efficiency: 0.586    # dimensionless, powder fraction melted in (fitted; the layers grow ~0.56 mm
+                               # instead of the programmed 0.5 mm; coaxial DED of IN718: ~0.3-0.9)
 beam_diameter: 0.002           # m, 1/e^2 diameter of the Gaussian melt-pool footprint (Table 1: 2 mm)
 capture_window: 0.010          # m, no deposit when the surface is farther than this from the working plane
 capture_depth: 0.002           # m, footprint cells lower than the surface under the TCP by more than this

@@ -63,7 +63,8 @@ HeightGrid makeHeightGrid(double x_min, double x_max, double y_min, double y_max
 struct DepositionParams {
   double powder_mass_flow = 7.7e-3 / 60.0;  // kg/s (Table 1: 7.7 g/min)
   double density = 8190.0;                  // kg/m^3 (Inconel 718, 8.19 g/cm^3)
-  double catchment_efficiency = 0.52;       // dimensionless, fraction of the powder melted in (calibrated)
+  double catchment_efficiency = 0.586;      // dimensionless, fraction of the powder melted in (fitted: the
+                                            // open loop on the paper's measure, docs/experiment.md)
   double beam_diameter = 0.002;             // m (Table 1), melt-pool footprint diameter
   double capture_window = 0.010;            // m: no deposit when the surface is farther than this
                                             // from the working plane (laser fired in the air)

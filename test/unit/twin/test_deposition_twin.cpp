@@ -4,7 +4,9 @@
 
 #include <cmath>
 
+#include "laam_correction/report/scan_volume_error.hpp"
 #include "laam_correction/twin/deposition_twin.hpp"
+#include "laam_correction/twin/twin_scan.hpp"
 #include "twin_test_params.hpp"
 
 using namespace laam;
@@ -230,26 +232,41 @@ TEST(OpenLoopBuild, NominalLayerIsZigzagAtLayerHeight) {
 }
 
 // The paper's uncorrected part (Sec. 4.1): 32 layers, 30 x 30 mm, 1 mm hatch, 20 mm/s ends with
-// an integrated absolute volume error of 1767.6 mm^3 and a saddle shape. The twin's defaults are
-// calibrated to land within +-15 % of it (docs/sensing_chain.md).
-TEST(OpenLoopBuild, PaperUncorrectedPartVolumeErrorAndSaddle) {
+// 1767.6 mm^3 on the paper's measure (the final on-machine scan inside the footprint) and a
+// saddle. The twin's defaults were fitted to land on it (docs/experiment.md); this checks +-15 %
+// and the mechanisms the fit rests on: layers growing more than the programmed 0.5 mm, build-up
+// toward the track ends, the first and last tracks low.
+TEST(OpenLoopBuild, PaperUncorrectedPartOnThePapersMeasureAndSaddle) {
   const OpenLoopBuild b;
   const OpenLoopResult r = simulateOpenLoopBuild(b, DepositionParams(), MotionProfile());
-  const double paper = 1767.6e-9;
-  EXPECT_GT(r.volume_error, 0.85 * paper) << r.volume_error * 1e9 << " mm^3";
-  EXPECT_LT(r.volume_error, 1.15 * paper) << r.volume_error * 1e9 << " mm^3";
+  const double H = 0.016, paper = 1767.6e-9;
   EXPECT_NEAR(r.nominal_volume, 14400e-9, 1e-12);
+  const AssembledScan scan =
+      scanTwin(r.map, Point3(-0.015, -0.015, 0), Point3(0.015, 0.015, 0), H, TwinScanParams{}, 1);
+  const double measured = scanVolumeError(*scan.cloud, {b.section}, H).volume;
+  EXPECT_GT(measured, 0.85 * paper) << measured * 1e9 << " mm^3";
+  EXPECT_LT(measured, 1.15 * paper) << measured * 1e9 << " mm^3";
   const HeightGrid& g = r.map;
   const double centre = meanIn(g, -0.003, 0.003, -0.003, 0.003);
   const double track_ends = meanIn(g, -0.010, 0.010, 0.013, 0.0145);  // where the robot slows
   const double track_ends2 = meanIn(g, -0.010, 0.010, -0.0145, -0.013);
   const double sides = meanIn(g, 0.013, 0.0145, -0.010, 0.010);  // first / last tracks
   const double sides2 = meanIn(g, -0.0145, -0.013, -0.010, 0.010);
-  // Mean height near the nominal 16 mm, rising toward the track ends, falling toward the sides.
-  // (Pool levelling spreads the track-end build-up over the melt pool: ~0.35 mm in these bands.)
-  EXPECT_NEAR(centre, 0.016, 0.001);
+  // Layers grow 0.53..0.59 mm instead of 0.5 mm (catchment), the track ends rise above the centre
+  // (dwell, deceleration, heat at the turnarounds), the sides fall below it (one neighbour only).
+  EXPECT_GT(centre - H, 32 * 0.00003);
+  EXPECT_LT(centre - H, 32 * 0.00009);
   EXPECT_GT(track_ends - centre, 0.00025);
   EXPECT_GT(track_ends2 - centre, 0.00025);
   EXPECT_LT(sides - centre, -0.0001);
   EXPECT_LT(sides2 - centre, -0.0001);
+  // With the programmed layer growth (catchment for 0.5 mm layers) the same build measures far
+  // less: the fit rests on the layer growth, not on an arbitrary scale.
+  DepositionParams half_mm;
+  half_mm.catchment_efficiency = 0.52;
+  const OpenLoopResult r0 = simulateOpenLoopBuild(b, half_mm, MotionProfile());
+  const AssembledScan scan0 =
+      scanTwin(r0.map, Point3(-0.015, -0.015, 0), Point3(0.015, 0.015, 0), H, TwinScanParams{}, 1);
+  EXPECT_LT(scanVolumeError(*scan0.cloud, {b.section}, H).volume, 0.4 * paper);
+  EXPECT_NEAR(meanIn(r0.map, -0.003, 0.003, -0.003, 0.003), H, 0.0005);
 }
