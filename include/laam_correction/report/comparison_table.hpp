@@ -27,9 +27,10 @@ constexpr double kPaperVolumeErrorCorrected = 334.1e-9;  // m^3
 /// The paper's planning time per correction layer.
 constexpr double kPaperPlanTimePerLayer = 3.06;  // s
 
-/// Rows: status, volume error (mm^3), final height error (mm), delta h per cycle (mm), correction
-/// layers, planning time per correction layer (s). An incomplete build reports what its cycles
-/// hold (the last cycle's height and volume error) and says "incomplete".
+/// Rows: status, the paper's measure (the final scan inside the recorded section,
+/// report/scan_volume_error.hpp; complete builds only), the twin's whole-map volume error (mm^3), final height error
+/// (mm), delta h per cycle (mm), correction layers, planning time per correction layer (s). An incomplete build reports
+/// what its cycles hold (the last cycle's height and volume error) and says "incomplete".
 ComparisonTable compareBuilds(const std::vector<BuildFolder>& builds);
 /// The table fixed-width, for the terminal.
 std::string formatTableText(const ComparisonTable& table);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "laam_correction/report/scan_volume_error.hpp"
 #include "laam_correction/report/text_format.hpp"
 
 namespace laam {
@@ -12,6 +13,23 @@ const BuildFolderCycle* lastReported(const BuildFolder& b) {
   for (auto it = b.cycles.rbegin(); it != b.cycles.rend(); ++it)
     if (it->has_report) return &*it;
   return nullptr;
+}
+
+// The paper's measure on the build's final scan (the last cycle's last scan) against the
+// recorded section at the build's total height; nullopt when the build did not finish, has no
+// section recorded or its scans were not loaded.
+std::optional<double> paperMeasure(const BuildFolder& b) {
+  if (!b.complete || !b.section_centre || !b.section_size || b.cycles.empty()) return std::nullopt;
+  const BuildFolderCycle& last = b.cycles.back();
+  const Cloud::Ptr& scan = last.scan_after_correction ? last.scan_after_correction : last.scan_after_deposition;
+  if (!scan) return std::nullopt;
+  const PolygonWithHoles section =
+      makeRectangle(b.section_centre->x(), b.section_centre->y(), b.section_size->x(), b.section_size->y());
+  try {
+    return scanVolumeError(*scan, {section}, b.total_height).volume;
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;  // no scan point inside the footprint: nothing measured
+  }
 }
 
 }  // namespace
@@ -36,15 +54,24 @@ ComparisonTable compareBuilds(const std::vector<BuildFolder>& builds) {
       "-");
   row(
       "correction", [](const BuildFolder& b) -> std::string { return b.correction ? "on" : "off"; }, "off / on");
+  const std::string paper_volumes =
+      formatText("%.1f", kPaperVolumeErrorOpen * 1e9) + " / " + formatText("%.1f", kPaperVolumeErrorCorrected * 1e9);
   row(
-      "integrated absolute volume error (mm^3)",
+      "paper's measure: final scan, inside the footprint (mm^3)",
+      [&](const BuildFolder& b) -> std::string {
+        const std::optional<double> v = paperMeasure(b);
+        return v ? formatText("%.1f", *v * 1e9) : std::string(b.complete ? "n/a" : "n/a (incomplete)");
+      },
+      paper_volumes);
+  row(
+      "twin truth, whole map: integrated absolute volume error (mm^3)",
       [&](const BuildFolder& b) -> std::string {
         std::optional<double> v = b.volume_error;
         if (!b.complete)
           if (const BuildFolderCycle* c = lastReported(b)) v = c->volume_error;
         return (v ? formatText("%.1f", *v * 1e9) : std::string("n/a")) + (b.complete ? "" : inc);
       },
-      formatText("%.1f", kPaperVolumeErrorOpen * 1e9) + " / " + formatText("%.1f", kPaperVolumeErrorCorrected * 1e9));
+      "-");
   row(
       "final height (mm)",
       [&](const BuildFolder& b) -> std::string {

@@ -167,8 +167,15 @@ TEST(BuildFolder, TableNumbersComeFromTheFiles) {
                                       loadBuildFolder(writeBuild("corrected", true))};
   const ComparisonTable t = compareBuilds(b);
   ASSERT_EQ(t.columns, (std::vector<std::string>{"open", "corrected", "paper"}));
-  EXPECT_EQ(row(t, "integrated absolute volume error").values,
-            (std::vector<std::string>{"678.9", "123.5", "1767.6 / 334.1"}));
+  // The paper's measure from the final scans: the open loop's ridge 1.2 mm (1 - t^2) over 10 x 10 mm,
+  // 2/3 x 1.2 mm x 100 mm^2 = 80 mm^3; the corrected part 0.1 mm at the centre, 6.7 mm^3.
+  const auto& measure = row(t, "paper's measure: final scan").values;
+  ASSERT_EQ(measure.size(), 3u);
+  EXPECT_NEAR(std::stod(measure[0]), 80.0, 2.0);
+  EXPECT_NEAR(std::stod(measure[1]), 6.7, 0.3);
+  EXPECT_EQ(measure[2], "1767.6 / 334.1");
+  EXPECT_EQ(row(t, "twin truth, whole map: integrated absolute volume error").values,
+            (std::vector<std::string>{"678.9", "123.5", "-"}));
   EXPECT_EQ(row(t, "final height error").values, (std::vector<std::string>{"+0.123", "+0.123", "-"}));
   EXPECT_EQ(row(t, "final height (mm)").values[0], "4.123");
   EXPECT_EQ(row(t, "delta h per cycle").values[0], "0.40, 0.80");
@@ -195,7 +202,8 @@ TEST(BuildFolder, IncompleteBuildReportsItsCycles) {
   EXPECT_TRUE(b.cycles[1].scan_after_deposition);
   const ComparisonTable t = compareBuilds({b});
   EXPECT_EQ(row(t, "status").values[0], "incomplete, 2 cycle folders");
-  EXPECT_EQ(row(t, "integrated absolute volume error").values[0], "150.0 (incomplete)");
+  EXPECT_EQ(row(t, "twin truth, whole map: integrated absolute volume error").values[0], "150.0 (incomplete)");
+  EXPECT_EQ(row(t, "paper's measure").values[0], "n/a (incomplete)");
   EXPECT_EQ(row(t, "delta h per cycle").values[0], "0.52->0.05, ?");
   EXPECT_EQ(row(t, "correction layers").values[0], "2 (incomplete)");
   EXPECT_EQ(row(t, "final height error").values[0], "+0.100 (incomplete)");
@@ -341,7 +349,8 @@ TEST(LaamReportCli, ComparesTwoBuildsAndWritesTheFigures) {
   for (const char* s : {"open loop", "corrected", "paper", "678.9", "123.5", "1767.6 / 334.1", "3.06", "0.015"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
   const std::string md = slurp(out + "/comparison.md");
-  EXPECT_NE(md.find("| integrated absolute volume error (mm^3) | 678.9 | 123.5 | 1767.6 / 334.1 |"), std::string::npos)
+  EXPECT_NE(md.find("| twin truth, whole map: integrated absolute volume error (mm^3) | 678.9 | 123.5 | - |"),
+            std::string::npos)
       << md;
   const cv::Mat s = cv::imread(out + "/surfaces_per_cycle.png"), x = cv::imread(out + "/xz_profiles.png");
   ASSERT_FALSE(s.empty());
