@@ -104,6 +104,7 @@ laam_add_gtest(test_build_figures SOURCES unit/report/test_build_figures.cpp LIB
 add_dependencies(test_build_figures laam_report)
 laam_add_gtest(test_plan_summary SOURCES unit/report/test_plan_summary.cpp LIBS laam_core)
 laam_add_gtest(test_scan_volume_error SOURCES unit/report/test_scan_volume_error.cpp LIBS laam_core)
+laam_add_gtest(test_seed_stats SOURCES unit/report/test_seed_stats.cpp LIBS laam_core)
 
 # URDF kinematics against ABB's published wrist-centre positions (KDL, no ROS master).
 # (its own main: it takes the URDF path from the command line)

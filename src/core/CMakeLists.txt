@@ -60,7 +60,9 @@ set(LAAM_CORE_REPORT
   report/experiment_report.cpp
   report/plan_image.cpp
   report/plan_summary.cpp
-  report/scan_volume_error.cpp)
+  report/scan_volume_error.cpp
+  report/seed_stats.cpp
+  report/experiment_seeds.cpp)
 set(LAAM_CORE_IO
   io/cloud_io.cpp
   io/polygon_io.cpp

@@ -16,6 +16,7 @@
 #include "laam_correction/io/yaml_param_source.hpp"
 #include "laam_correction/report/build_figures.hpp"  // encodePng
 #include "laam_correction/report/experiment_report.hpp"
+#include "laam_correction/report/experiment_seeds.hpp"
 
 namespace po = boost::program_options;
 using namespace laam;
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
   std::string out_dir = "out/experiment";
   ExperimentConfig cfg;
   bool quick = false, open_only = false;
+  int seeds = 1;
   std::string motion_model = "profile", laser_switching, bridge_config;
   RapidMotion& rapid_motion = cfg.rapid_motion;  // the simulated cell's values (config/bridge.yaml, cell.launch)
   DepositionParams& dep = cfg.deposition;
@@ -34,6 +36,8 @@ int main(int argc, char** argv) {
   opts.add_options()("help", "show this help")("out-dir", po::value(&out_dir)->default_value(out_dir),
                                                "figures and reports")(
       "seed", po::value(&cfg.seed)->default_value(cfg.seed), "powder-flow seed (same for every build)")(
+      "seeds", po::value(&seeds)->default_value(seeds),
+      "run seeds seed .. seed+N-1 and print mean, sd, min, max per build (writes seeds.json, no figures)")(
       "layers", po::value(&cfg.layers)->default_value(cfg.layers), "nominal layers (paper: 32)")(
       "per-cycle", po::value(&cfg.per_cycle)->default_value(cfg.per_cycle), "layers per cycle, H_n / h (paper: 8)")(
       "resolution", po::value(&cfg.resolution)->default_value(cfg.resolution), "twin height-map cell (m)")(
@@ -114,28 +118,46 @@ int main(int argc, char** argv) {
     else if (!laser_switching.empty())
       throw std::invalid_argument("--laser-switching must be fine_points or trigger");
 
-    ExperimentResult result;
-    for (const ExperimentBuild b :
-         {ExperimentBuild::OpenLoop, ExperimentBuild::PaperCorrection, ExperimentBuild::Strategy}) {
-      if (quick && b != ExperimentBuild::Strategy) continue;
-      if (open_only && b != ExperimentBuild::OpenLoop) continue;
-      const char* name = experimentBuildName(b);
-      BuildObserver obs;
-      obs.on_step = [&](BuildStep s, int c, int j, int n) {
-        if (s == BuildStep::Deposit)
-          std::printf("\r%-12s cycle %d  layer %2d/%-2d ", name, c, j, n);
-        else
-          std::printf("\r%-12s cycle %d  %-8s      ", name, c, buildStepName(s));
-        std::fflush(stdout);
-      };
-      result.run(b) = runExperimentBuild(cfg, b, obs);
-      std::printf("\r%-44s\r", "");
+    if (seeds < 1) throw std::invalid_argument("--seeds must be >= 1");
+    auto runAll = [&](const ExperimentConfig& run_cfg) {
+      ExperimentResult result;
+      for (const ExperimentBuild b :
+           {ExperimentBuild::OpenLoop, ExperimentBuild::PaperCorrection, ExperimentBuild::Strategy}) {
+        if (quick && b != ExperimentBuild::Strategy) continue;
+        if (open_only && b != ExperimentBuild::OpenLoop) continue;
+        const char* name = experimentBuildName(b);
+        BuildObserver obs;
+        obs.on_step = [&](BuildStep s, int c, int j, int n) {
+          if (s == BuildStep::Deposit)
+            std::printf("\r%-12s cycle %d  layer %2d/%-2d ", name, c, j, n);
+          else
+            std::printf("\r%-12s cycle %d  %-8s      ", name, c, buildStepName(s));
+          std::fflush(stdout);
+        };
+        result.run(b) = runExperimentBuild(run_cfg, b, obs);
+        std::printf("\r%-44s\r", "");
+      }
+      result.shown = quick ? std::vector<ExperimentBuild>{ExperimentBuild::Strategy}
+                     : open_only
+                         ? std::vector<ExperimentBuild>{ExperimentBuild::OpenLoop}
+                         : std::vector<ExperimentBuild>{ExperimentBuild::OpenLoop, ExperimentBuild::PaperCorrection,
+                                                        ExperimentBuild::Strategy};
+      return result;
+    };
+    if (seeds > 1) {
+      std::vector<ExperimentResult> per_seed;
+      ExperimentConfig c = cfg;
+      for (int k = 0; k < seeds; ++k, ++c.seed) {
+        per_seed.push_back(runAll(c));
+        for (const ExperimentBuild b : per_seed.back().shown) per_seed.back().run(b).snapshots.clear();  // memory
+        std::printf("seed %u done\n", c.seed);
+      }
+      std::fputs(formatExperimentSeeds(cfg, per_seed).c_str(), stdout);
+      writeFileAtomically(out_dir + "/seeds.json", experimentSeedsJson(cfg, per_seed).dump(1));
+      std::printf("\nwrote %s/seeds.json\n", out_dir.c_str());
+      return 0;
     }
-    result.shown = quick ? std::vector<ExperimentBuild>{ExperimentBuild::Strategy}
-                   : open_only
-                       ? std::vector<ExperimentBuild>{ExperimentBuild::OpenLoop}
-                       : std::vector<ExperimentBuild>{ExperimentBuild::OpenLoop, ExperimentBuild::PaperCorrection,
-                                                      ExperimentBuild::Strategy};
+    const ExperimentResult result = runAll(cfg);
     std::fputs(formatExperimentReport(cfg, result).c_str(), stdout);
     writeFileAtomically(out_dir + "/surfaces_per_cycle.png", encodePng(drawExperimentSurfaces(result, 0.017)));
     writeFileAtomically(out_dir + "/xz_profiles_per_cycle.png", encodePng(drawExperimentProfiles(result, 0.018)));

@@ -146,9 +146,9 @@ cv::Mat drawExperimentSurfaces(const ExperimentResult& res, double half) {
         for (int px = 0; px < cell - 10; ++px) {
           const double x = -half + 2 * half * px / (cell - 10.0), y = half - 2 * half * py / (cell - 10.0);
           const double z = m.sample(x, y);
-          // colour: +-1.5 mm around the cycle's nominal top
+          // colour: +-3 mm around the cycle's nominal top (the open loop grows ~2 mm above it)
           img.at<cv::Vec3b>(pad + row * (cell + pad) + py, pad / 2 + c * cell + px) =
-              jetColour((z - top + 0.0015) / 0.003);
+              jetColour((z - top + 0.003) / 0.006);
         }
       const std::string t =
           formatText("%s c%d %s", experimentBuildName(res.shown[row]), snaps[c].cycle, snaps[c].when.c_str());
@@ -156,15 +156,15 @@ cv::Mat drawExperimentSurfaces(const ExperimentResult& res, double half) {
                   cv::FONT_HERSHEY_SIMPLEX, 0.38, {0, 0, 0}, 1, cv::LINE_AA);
     }
   }
-  cv::putText(img, "colour: height - nominal top of the cycle, -1.5 mm (blue) .. +1.5 mm (red)",
-              {pad / 2, img.rows - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::putText(img, "colour: height - nominal top of the cycle, -3 mm (blue) .. +3 mm (red)", {pad / 2, img.rows - 8},
+              cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
   return img;
 }
 
 cv::Mat drawExperimentProfiles(const ExperimentResult& res, double half) {
   const int w = 620, hgt = 420, m = 50;
   cv::Mat img(hgt, w * res.shown.size(), CV_8UC3, cv::Scalar(255, 255, 255));
-  const double zmax = 0.0185;
+  const double zmax = 0.0215;
   for (std::size_t r = 0; r < res.shown.size(); ++r) {
     const int x0 = r * w;
     auto px = [&](double x, double z) {

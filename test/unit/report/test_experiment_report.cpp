@@ -5,6 +5,7 @@
 #include <opencv2/core.hpp>
 
 #include "laam_correction/report/experiment_report.hpp"
+#include "laam_correction/report/experiment_seeds.hpp"
 
 using namespace laam;
 
@@ -97,4 +98,23 @@ TEST(ExperimentReport, FiguresHaveARowOrPlotPerShownBuild) {
   EXPECT_EQ(p.rows, 420);
   EXPECT_EQ(p.cols, 2 * 620);
   EXPECT_EQ(p.type(), CV_8UC3);
+}
+
+TEST(ExperimentReport, SeedsAreADistributionPerBuild) {
+  std::vector<ExperimentResult> seeds(2);
+  for (int k = 0; k < 2; ++k) {
+    seeds[k].shown = {ExperimentBuild::OpenLoop};
+    seeds[k].open_loop = flatRun((100.0 + 100.0 * k) * 1e-9);  // paper's measure 25, 50 mm^3
+  }
+  const std::string t = formatExperimentSeeds(twoLayers(), seeds);
+  EXPECT_NE(t.find("2 seeds, mean ± sd (min–max)"), std::string::npos) << t;
+  EXPECT_NE(t.find("\nopen loop\n  paper's measure: final scan (mm^3)         37.5 ± 17.7 (25.0–50.0)\n"),
+            std::string::npos)
+      << t;
+  EXPECT_EQ(t.find("strategy"), std::string::npos);  // not shown
+  const nlohmann::json j = experimentSeedsJson(twoLayers(), seeds);
+  EXPECT_EQ(j["seeds"], 2);
+  EXPECT_DOUBLE_EQ(j["open loop"]["volume_error"]["max"].get<double>(), 200e-9);
+  EXPECT_EQ(j["open loop"]["paper_measure_volume_error"]["values"].size(), 2u);
+  EXPECT_THROW(formatExperimentSeeds(twoLayers(), {}), std::invalid_argument);
 }
