@@ -10,6 +10,7 @@
 
 #include "laam_correction/PlanCorrection.h"
 #include "laam_correction/cell/build_progress.hpp"
+#include "ros_support/guarded.hpp"
 #include "ros_support/msg_checks.hpp"
 #include "ros_support/msg_conversions.hpp"
 

@@ -27,7 +27,7 @@ void shareCommonScanOptions(ProgramRunnerOptions& o) {
 
 ProgramRunner::ProgramRunner(RwsApi& rws, ProgramRunnerOptions options, ProgramRunnerCallbacks callbacks)
     : rws_(rws), options_(std::move(options)), callbacks_(std::move(callbacks)) {
-  egm_ = std::make_unique<EgmReceiver>(options_.egm_port, options_.egm_bind_address);
+  egm_ = std::make_unique<EgmReceiver>(options_.egm_port, options_.egm_bind_address, options_.egm_source);
 }
 
 ProgramRunner::~ProgramRunner() { shutdown(); }
