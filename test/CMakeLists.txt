@@ -66,7 +66,8 @@ laam_add_gtest(test_plan_correction_cli SOURCES unit/planner/test_plan_correctio
 add_dependencies(test_plan_correction_cli plan_correction)
 
 laam_add_gtest(test_stl_slicer SOURCES unit/cad/test_stl_slicer.cpp LIBS laam_core)
-laam_add_gtest(test_nominal_paths SOURCES unit/cad/test_nominal_paths.cpp LIBS laam_core)
+laam_add_gtest(test_nominal_paths SOURCES unit/cad/test_nominal_paths.cpp unit/cad/test_holes_and_tapers.cpp
+  LIBS laam_core)
 
 laam_add_gtest(test_deposition_twin SOURCES unit/twin/test_deposition_twin.cpp LIBS laam_core)
 laam_add_gtest(test_twin_follower SOURCES unit/twin/test_twin_follower.cpp LIBS laam_core)

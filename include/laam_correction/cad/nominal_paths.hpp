@@ -4,9 +4,13 @@
 // assembleToolPath), so nominal and correction layers deposit along the same kind of lines.
 //
 // Layers: layer k (0-based) is deposited on the plane z = k*h of the workpiece frame (substrate
-// top at z = 0, z up); its cross-section is the part sliced at that plane, taking the material
-// just above it (SliceSide::Above), and its segments run at z = k*h (the nozzle focus height, as
-// z_tool of a correction layer).
+// top at z = 0, z up); its cross-section is the part sliced at the layer's mid-height k*h + h/2
+// (partSections, as runBuild slices the layer it lays and nominalTopSurface counts it), and its
+// segments run at z = k*h (the nozzle focus height, as z_tool of a correction layer).
+//
+// Holes: the section's holes are boundaries like the outer wall; edge_inset shrinks the section
+// away from every ring (the band is symmetric about each edge, so it takes material off the hole
+// side as well as the wall side), and a line that crosses a hole is switched off across it.
 //
 // Hatch direction: zigzagGrid's lines run along (dx, dy). Layer k uses
 // hatch_angles_rad[k % size]: the section is rotated by -angle about the grid origin, hatched,
@@ -49,7 +53,7 @@ ToolPath nominalLayerPath(const std::vector<PolygonWithHoles>& section, double z
 /// Base height of layer k (m).
 double nominalLayerBase(int layer, double layer_height);
 
-/// Layer `layer` of the part: sliced at nominalLayerBase(layer), hatched with its angle.
+/// Layer `layer` of the part: sliced at nominalLayerBase(layer) + h/2, hatched with its angle.
 ToolPath nominalLayer(const PartMesh& part, int layer, const NominalPathParams& params);
 
 /// Layers first .. first+count-1, one ToolPath each.

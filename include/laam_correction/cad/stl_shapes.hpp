@@ -29,6 +29,15 @@ TriangleSoup lBlockMesh(double sx, double sy, double sz, double cx, double cy);
 TriangleSoup steppedMesh(const PolygonWithHoles& lower_section, const PolygonWithHoles& upper_section, double z_step,
                          double z_top);
 
+/// Cylinder of diameter d and height sz, its circle approximated by `segments` vertices.
+TriangleSoup cylinderMesh(double d, double sz, int segments = 64);
+/// Block sx x sy x sz with a centred round through-hole of diameter d (`segments` vertices).
+TriangleSoup roundHoledBlockMesh(double sx, double sy, double sz, double d, int segments = 64);
+
+/// A regular polygon of `segments` vertices (CCW) inscribed in the circle of radius r about
+/// (cx, cy). Throws std::invalid_argument for r <= 0 or segments < 3.
+Ring circleRing(double cx, double cy, double r, int segments);
+
 /// The L footprint used by lBlockMesh (CCW).
 PolygonWithHoles lSection(double sx, double sy, double cx, double cy);
 

@@ -117,9 +117,11 @@ ToolPath nominalLayer(const PartMesh& part, int layer, const NominalPathParams& 
   if (layer < 0) throw std::invalid_argument("layer index must be >= 0");
   if (params.hatch_angles_rad.empty()) throw std::invalid_argument("hatch_angles_rad must not be empty");
   const double z = nominalLayerBase(layer, params.layer_height);
+  // The section at the layer's mid-height, as runBuild lays a layer and nominalTopSurface counts
+  // it: on a taper the base section would put a layer's worth of overhang beside the part.
   SliceOptions so;
-  so.side = SliceSide::Above;
-  const auto section = part.slice(z, so);
+  so.side = SliceSide::Below;
+  const auto section = part.slice(z + 0.5 * params.layer_height, so);
   const double angle = params.hatch_angles_rad[static_cast<std::size_t>(layer) % params.hatch_angles_rad.size()];
   return nominalLayerPath(section, z, layer, angle, params);
 }

@@ -38,4 +38,13 @@ NominalSurface nominalTopSurface(const PartMesh& part, double layer_height, doub
   };
 }
 
+std::function<std::vector<PolygonWithHoles>(double z)> partSections(std::shared_ptr<const PartMesh> part) {
+  if (!part) throw std::invalid_argument("partSections: no part");
+  return [part](double z) {
+    SliceOptions o;
+    o.side = SliceSide::Below;
+    return part->slice(z, o);
+  };
+}
+
 }  // namespace laam

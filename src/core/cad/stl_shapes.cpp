@@ -4,6 +4,7 @@
 #include <CGAL/Polygon_triangulation_decomposition_2.h>
 #include <CGAL/Polygon_with_holes_2.h>
 
+#include <cmath>
 #include <map>
 #include <stdexcept>
 
@@ -97,6 +98,26 @@ TriangleSoup holedBlockMesh(double sx, double sy, double sz, double hx, double h
   PolygonWithHoles s = makeRectangle(0, 0, sx, sy);
   s.holes.push_back(makeRectangle(0, 0, hx, hy).outer);
   return extrudeSection(s, 0, sz);
+}
+
+Ring circleRing(double cx, double cy, double r, int segments) {
+  if (!(r > 0) || segments < 3) throw std::invalid_argument("circleRing needs r > 0 m and at least 3 segments");
+  Ring ring;
+  for (int k = 0; k < segments; ++k) {
+    const double a = 2.0 * M_PI * k / segments;
+    ring.vertices.emplace_back(cx + r * std::cos(a), cy + r * std::sin(a));
+  }
+  return ring;
+}
+
+TriangleSoup cylinderMesh(double d, double sz, int segments) {
+  return extrudeSection(PolygonWithHoles{circleRing(0, 0, 0.5 * d, segments), {}}, 0, sz);
+}
+
+TriangleSoup roundHoledBlockMesh(double sx, double sy, double sz, double d, int segments) {
+  PolygonWithHoles s = makeRectangle(0, 0, sx, sy);
+  s.holes.push_back(circleRing(0, 0, 0.5 * d, segments));
+  return extrudeSection(s, 0, sz);  // extrudeSection normalises the hole to CW
 }
 
 PolygonWithHoles lSection(double sx, double sy, double cx, double cy) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "laam_correction/cad/part_nominal.hpp"
 #include "laam_correction/cad/stl_shapes.hpp"
 
 namespace laam {
@@ -67,11 +68,7 @@ PreparedBuild prepareBuild(const BuildGoal& goal, const CellBuildConfig& config,
   info.seed = goal.seed;
 
   // The section just below z: at the part's top (the last scan) it is the top face's outline.
-  spec.section_at = [part](double z) {
-    SliceOptions o;
-    o.side = SliceSide::Below;
-    return part->slice(z, o);
-  };
+  spec.section_at = partSections(part);
   spec.layer_height = h;
   spec.cycle_height = hn;
   spec.total_height = total;
