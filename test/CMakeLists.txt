@@ -99,7 +99,9 @@ laam_add_gtest(test_build_record SOURCES unit/cell/test_build_record.cpp LIBS la
 # The ROS-side message conversions and plan markers (message headers, no ROS master).
 laam_add_gtest(test_msg_conversions SOURCES unit/ros_support/test_msg_conversions.cpp LIBS laam_ros_support)
 laam_add_gtest(test_experiment SOURCES unit/cell/test_experiment.cpp unit/report/test_experiment_report.cpp
-  LIBS laam_core)
+  unit/cell/test_part_suite.cpp LIBS laam_core)
+# The part suite's property on the twin: 7 parts x 3 seeds x 2 builds of 3 cycles (minutes).
+laam_add_gtest(test_part_suite_property SOURCES unit/cell/test_part_suite_property.cpp LIBS laam_core)
 laam_add_gtest(test_build_figures SOURCES unit/report/test_build_figures.cpp LIBS laam_core)
 add_dependencies(test_build_figures laam_report)
 laam_add_gtest(test_plan_summary SOURCES unit/report/test_plan_summary.cpp LIBS laam_core)

@@ -49,7 +49,8 @@ set(LAAM_CORE_CELL
   cell/build_progress.cpp
   cell/scan_pass.cpp
   cell/operation_gate.cpp
-  cell/experiment.cpp)
+  cell/experiment.cpp
+  cell/part_suite.cpp)
 set(LAAM_CORE_REPORT
   report/colour_map.cpp
   report/text_format.cpp
@@ -58,7 +59,8 @@ set(LAAM_CORE_REPORT
   report/build_figures.cpp
   report/experiment_report.cpp
   report/plan_image.cpp
-  report/plan_summary.cpp)
+  report/plan_summary.cpp
+  report/part_suite_figure.cpp)
 set(LAAM_CORE_IO
   io/cloud_io.cpp
   io/polygon_io.cpp

@@ -4,26 +4,75 @@
 // build-cycle code the CellSupervisor nodelet runs, and prints a table beside the paper's.
 // Figures (PNG) go to --out-dir: the measured surface per cycle (like Fig. 15) and XZ profiles
 // per cycle (like Fig. 17). The experiment is laam::runExperimentBuild (cell/experiment.hpp),
-// its report report/experiment_report.hpp; this file reads the flags.
+// its report report/experiment_report.hpp; this file reads the flags. --suite builds the part
+// suite instead (cell/part_suite.hpp: seven parts, open loop and corrected per seed), writing
+// suite.md and a figure per part; --write-parts DIR writes the suite's parts as STL (mm).
 #include <sys/stat.h>
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <cstdio>
 #include <iostream>
 
 #include "laam_correction/abb/rapid/rapid_print_config.hpp"
+#include "laam_correction/cad/part_nominal.hpp"
 #include "laam_correction/cell/experiment.hpp"
+#include "laam_correction/cell/part_suite.hpp"
 #include "laam_correction/io/plan_json.hpp"
 #include "laam_correction/io/yaml_param_source.hpp"
 #include "laam_correction/report/build_figures.hpp"  // encodePng
 #include "laam_correction/report/experiment_report.hpp"
+#include "laam_correction/report/part_suite_figure.hpp"
 
 namespace po = boost::program_options;
 using namespace laam;
 
+namespace {
+
+// --suite: every part (or the named ones) open loop and corrected per seed; the table on stdout
+// and in out_dir/suite.md, a figure per part.
+int runSuite(const SuiteConfig& sc, const std::vector<std::string>& only, const std::string& out_dir) {
+  std::vector<SuitePartResult> results;
+  for (const SuitePart& part : suiteParts()) {
+    if (!only.empty() && std::find(only.begin(), only.end(), part.name) == only.end()) continue;
+    BuildObserver obs;
+    obs.on_step = [&](BuildStep s, int c, int j, int n) {
+      std::printf("\r%-12s cycle %d  %-8s %2d/%-2d ", part.name.c_str(), c, buildStepName(s), j, n);
+      std::fflush(stdout);
+    };
+    results.push_back(runSuitePart(sc, part, obs));
+    const PartMesh mesh(part.soup);
+    writeFileAtomically(
+        out_dir + "/suite_" + part.name + ".png",
+        encodePng(drawSuitePart(results.back(), nominalTopSurface(mesh, ExperimentConfig::kLayerHeight))));
+    std::printf("\r%-12s open %.1f  corrected %.1f mm^3 (mean of %zu seeds)\n", part.name.c_str(),
+                results.back().meanOpenLoop() * 1e9, results.back().meanCorrected() * 1e9, sc.seeds.size());
+  }
+  if (results.empty()) throw std::invalid_argument("--suite-parts names no part of the suite");
+  const std::string table = formatSuiteTable(results);
+  std::fputs(("\n" + table).c_str(), stdout);
+  writeFileAtomically(out_dir + "/suite.md", table);
+  std::printf("\nwrote %s/suite.md and suite_<part>.png\n", out_dir.c_str());
+  return 0;
+}
+
+// --write-parts: the suite's parts as binary STL in millimetres (laam_build --part takes mm).
+void writeSuiteParts(const std::string& dir) {
+  ::mkdir(dir.c_str(), 0755);
+  for (const SuitePart& p : suiteParts()) {
+    writeStl(dir + "/" + p.name + ".stl", p.soup, StlFormat::Binary, 0.001, "laam_correction suite: " + p.name);
+    std::printf("wrote %s/%s.stl (%s)\n", dir.c_str(), p.name.c_str(), p.description.c_str());
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   std::string out_dir = "out/experiment";
   ExperimentConfig cfg;
-  bool quick = false, open_only = false;
+  bool quick = false, open_only = false, suite = false;
+  SuiteConfig suite_cfg;
+  std::vector<std::string> suite_parts;
+  std::string write_parts;
   std::string motion_model = "profile", laser_switching, bridge_config;
   RapidMotion& rapid_motion = cfg.rapid_motion;  // the simulated cell's values (config/bridge.yaml, cell.launch)
   DepositionParams& dep = cfg.deposition;
@@ -91,12 +140,26 @@ int main(int argc, char** argv) {
       "final-peaks-below-top", po::value(&st.peaks_below)->default_value(st.peaks_below),
       "last cycle: nominal layers keep the peaks below the top");
   opts.add(sopts);
+  po::options_description suite_opts("Part suite (docs/experiment.md, \"Part suite\")");
+  suite_opts.add_options()("suite", po::bool_switch(&suite),
+                           "build the part suite instead: each part open loop and corrected (the strategy above)")(
+      "suite-seeds", po::value(&suite_cfg.seeds)->multitoken(), "seeds of every part (default 1 2 3)")(
+      "suite-per-cycle", po::value(&suite_cfg.per_cycle)->default_value(suite_cfg.per_cycle),
+      "layers per cycle in the suite")(
+      "suite-parts", po::value(&suite_parts)->multitoken(),
+      "only these parts (block square_hole round_hole l_shape taper thin_wall cylinder)")(
+      "write-parts", po::value(&write_parts), "write the suite's parts as STL (mm) into this folder and stop");
+  opts.add(suite_opts);
   try {
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, opts), vm);
     po::notify(vm);
     if (vm.count("help")) {
       std::cout << opts;
+      return 0;
+    }
+    if (!write_parts.empty()) {
+      writeSuiteParts(write_parts);
       return 0;
     }
     ::mkdir(out_dir.c_str(), 0755);
@@ -114,6 +177,10 @@ int main(int argc, char** argv) {
     else if (!laser_switching.empty())
       throw std::invalid_argument("--laser-switching must be fine_points or trigger");
 
+    if (suite) {
+      suite_cfg.experiment = cfg;
+      return runSuite(suite_cfg, suite_parts, out_dir);
+    }
     ExperimentResult result;
     for (const ExperimentBuild b :
          {ExperimentBuild::OpenLoop, ExperimentBuild::PaperCorrection, ExperimentBuild::Strategy}) {

@@ -101,6 +101,15 @@ struct ExperimentRun {
   double seconds = 0.0;       // wall time
 };
 
+/// The runner's spec of one of the three builds from the config: heights (layers, per_cycle),
+/// the strategy's nominal hatch and planner settings; section_at is left to the caller.
+BuildSpec experimentSpec(const ExperimentConfig& config, ExperimentBuild build);
+
+/// Runs spec on a fresh twin (the config's map, motion, scan and seed) and measures the final
+/// map's absolute volume error against `nominal` (m^3).
+ExperimentRun runOnTwin(const ExperimentConfig& config, const BuildSpec& spec, const NominalSurface& nominal,
+                        const BuildObserver& obs = {});
+
 /// Builds one of the three on a fresh twin; obs sees the build cycle's steps.
 ExperimentRun runExperimentBuild(const ExperimentConfig& config, ExperimentBuild build, const BuildObserver& obs = {});
 

@@ -47,19 +47,9 @@ const char* experimentBuildName(ExperimentBuild build) {
   return "strategy";
 }
 
-ExperimentRun runExperimentBuild(const ExperimentConfig& cfg, ExperimentBuild build, const BuildObserver& obs) {
-  const double h = ExperimentConfig::kLayerHeight, half = ExperimentConfig::kMapHalfSize;
-  const PolygonWithHoles section = makeRectangle(0, 0, ExperimentConfig::kBlockSize, ExperimentConfig::kBlockSize);
-  DepositionParams dep = cfg.deposition;
-  dep.seed = cfg.seed;
-  MotionProfile motion;
-  if (cfg.fine_dwell >= 0) motion.fine_point_dwell = cfg.fine_dwell;
-  ExperimentRun run;
-  const auto t0 = std::chrono::steady_clock::now();
-  DepositionTwin twin(makeHeightGrid(-half, half, -half, half, cfg.resolution, 0.0), dep);
-  TwinCell cell(twin, motion, cfg.rapid ? &cfg.rapid_motion : nullptr, cfg.scan_pitch, cfg.scan_noise, cfg.seed + 1000);
+BuildSpec experimentSpec(const ExperimentConfig& cfg, ExperimentBuild build) {
+  const double h = ExperimentConfig::kLayerHeight;
   BuildSpec spec;
-  spec.section_at = [&](double) { return std::vector<PolygonWithHoles>{section}; };
   spec.layer_height = h;
   spec.cycle_height = cfg.per_cycle * h;
   spec.total_height = cfg.layers * h;
@@ -81,12 +71,33 @@ ExperimentRun runExperimentBuild(const ExperimentConfig& cfg, ExperimentBuild bu
     spec.final_fill_to_top = st.fill_to_top;
     spec.final_peaks_below_top = st.peaks_below;
   }
+  return spec;
+}
+
+ExperimentRun runOnTwin(const ExperimentConfig& cfg, const BuildSpec& spec, const NominalSurface& nominal,
+                        const BuildObserver& obs) {
+  const double half = ExperimentConfig::kMapHalfSize;
+  DepositionParams dep = cfg.deposition;
+  dep.seed = cfg.seed;
+  MotionProfile motion;
+  if (cfg.fine_dwell >= 0) motion.fine_point_dwell = cfg.fine_dwell;
+  ExperimentRun run;
+  const auto t0 = std::chrono::steady_clock::now();
+  DepositionTwin twin(makeHeightGrid(-half, half, -half, half, cfg.resolution, 0.0), dep);
+  TwinCell cell(twin, motion, cfg.rapid ? &cfg.rapid_motion : nullptr, cfg.scan_pitch, cfg.scan_noise, cfg.seed + 1000);
   run.outcome = runBuild(spec, cell, obs);
   run.snapshots = cell.snapshots;
   run.final_map = twin.map();
-  run.volume_error = absoluteVolumeError(twin.map(), nominalPrism(section, 0.0, cfg.layers * h));
+  run.volume_error = absoluteVolumeError(twin.map(), nominal);
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return run;
+}
+
+ExperimentRun runExperimentBuild(const ExperimentConfig& cfg, ExperimentBuild build, const BuildObserver& obs) {
+  const PolygonWithHoles section = makeRectangle(0, 0, ExperimentConfig::kBlockSize, ExperimentConfig::kBlockSize);
+  BuildSpec spec = experimentSpec(cfg, build);
+  spec.section_at = [section](double) { return std::vector<PolygonWithHoles>{section}; };
+  return runOnTwin(cfg, spec, nominalPrism(section, 0.0, spec.total_height), obs);
 }
 
 ExperimentRun& ExperimentResult::run(ExperimentBuild build) {
