@@ -69,7 +69,8 @@ laam_add_gtest(test_plan_correction_cli SOURCES unit/planner/test_plan_correctio
 add_dependencies(test_plan_correction_cli plan_correction)
 
 laam_add_gtest(test_stl_slicer SOURCES unit/cad/test_stl_slicer.cpp LIBS laam_core)
-laam_add_gtest(test_nominal_paths SOURCES unit/cad/test_nominal_paths.cpp LIBS laam_core)
+laam_add_gtest(test_nominal_paths SOURCES unit/cad/test_nominal_paths.cpp unit/cad/test_holes_and_tapers.cpp
+  LIBS laam_core)
 
 laam_add_gtest(test_deposition_twin SOURCES unit/twin/test_deposition_twin.cpp LIBS laam_core)
 laam_add_gtest(test_twin_follower SOURCES unit/twin/test_twin_follower.cpp LIBS laam_core)
@@ -107,7 +108,9 @@ laam_add_gtest(test_build_record SOURCES unit/cell/test_build_record.cpp LIBS la
 laam_add_gtest(test_msg_conversions SOURCES unit/ros_support/test_msg_conversions.cpp LIBS laam_ros_support)
 laam_add_gtest(test_msg_checks SOURCES unit/ros_support/test_msg_checks.cpp LIBS laam_ros_support)
 laam_add_gtest(test_experiment SOURCES unit/cell/test_experiment.cpp unit/report/test_experiment_report.cpp
-  LIBS laam_core)
+  unit/cell/test_part_suite.cpp LIBS laam_core)
+# The part suite's property on the twin: 7 parts x 3 seeds x 2 builds of 3 cycles (minutes).
+laam_add_gtest(test_part_suite_property SOURCES unit/cell/test_part_suite_property.cpp LIBS laam_core)
 laam_add_gtest(test_build_figures SOURCES unit/report/test_build_figures.cpp LIBS laam_core)
 add_dependencies(test_build_figures laam_report)
 laam_add_gtest(test_plan_summary SOURCES unit/report/test_plan_summary.cpp LIBS laam_core)

@@ -54,7 +54,8 @@ set(LAAM_CORE_CELL
   cell/build_progress.cpp
   cell/scan_pass.cpp
   cell/operation_gate.cpp
-  cell/experiment.cpp)
+  cell/experiment.cpp
+  cell/part_suite.cpp)
 set(LAAM_CORE_REPORT
   report/colour_map.cpp
   report/text_format.cpp
@@ -66,7 +67,8 @@ set(LAAM_CORE_REPORT
   report/plan_summary.cpp
   report/scan_volume_error.cpp
   report/seed_stats.cpp
-  report/experiment_seeds.cpp)
+  report/experiment_seeds.cpp
+  report/part_suite_figure.cpp)
 set(LAAM_CORE_IO
   io/cloud_io.cpp
   io/polygon_io.cpp

@@ -47,19 +47,9 @@ const char* experimentBuildName(ExperimentBuild build) {
   return "strategy";
 }
 
-ExperimentRun runExperimentBuild(const ExperimentConfig& cfg, ExperimentBuild build, const BuildObserver& obs) {
-  const double h = ExperimentConfig::kLayerHeight, half = ExperimentConfig::kMapHalfSize;
-  const PolygonWithHoles section = makeRectangle(0, 0, ExperimentConfig::kBlockSize, ExperimentConfig::kBlockSize);
-  DepositionParams dep = cfg.deposition;
-  dep.seed = cfg.seed;
-  MotionProfile motion;
-  if (cfg.fine_dwell >= 0) motion.fine_point_dwell = cfg.fine_dwell;
-  ExperimentRun run;
-  const auto t0 = std::chrono::steady_clock::now();
-  DepositionTwin twin(makeHeightGrid(-half, half, -half, half, cfg.resolution, 0.0), dep);
-  TwinCell cell(twin, motion, cfg.rapid ? &cfg.rapid_motion : nullptr, cfg.scan_pitch, cfg.scan_noise, cfg.seed + 1000);
+BuildSpec experimentSpec(const ExperimentConfig& cfg, ExperimentBuild build) {
+  const double h = ExperimentConfig::kLayerHeight;
   BuildSpec spec;
-  spec.section_at = [&](double) { return std::vector<PolygonWithHoles>{section}; };
   spec.layer_height = h;
   spec.cycle_height = cfg.per_cycle * h;
   spec.total_height = cfg.layers * h;
@@ -81,19 +71,41 @@ ExperimentRun runExperimentBuild(const ExperimentConfig& cfg, ExperimentBuild bu
     spec.final_fill_to_top = st.fill_to_top;
     spec.final_peaks_below_top = st.peaks_below;
   }
+  return spec;
+}
+
+ExperimentRun runOnTwin(const ExperimentConfig& cfg, const BuildSpec& spec, const NominalSurface& nominal,
+                        const BuildObserver& obs) {
+  const double half = ExperimentConfig::kMapHalfSize;
+  DepositionParams dep = cfg.deposition;
+  dep.seed = cfg.seed;
+  MotionProfile motion;
+  if (cfg.fine_dwell >= 0) motion.fine_point_dwell = cfg.fine_dwell;
+  ExperimentRun run;
+  const auto t0 = std::chrono::steady_clock::now();
+  DepositionTwin twin(makeHeightGrid(-half, half, -half, half, cfg.resolution, 0.0), dep);
+  TwinCell cell(twin, motion, cfg.rapid ? &cfg.rapid_motion : nullptr, cfg.scan_pitch, cfg.scan_noise, cfg.seed + 1000);
   run.outcome = runBuild(spec, cell, obs);
   run.snapshots = cell.snapshots;
   run.final_map = twin.map();
-  const double top = cfg.layers * h;
-  run.volume_error = absoluteVolumeError(twin.map(), nominalPrism(section, 0.0, top));
+  run.volume_error = absoluteVolumeError(twin.map(), nominal);
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return run;
+}
+
+ExperimentRun runExperimentBuild(const ExperimentConfig& cfg, ExperimentBuild build, const BuildObserver& obs) {
+  const PolygonWithHoles section = makeRectangle(0, 0, ExperimentConfig::kBlockSize, ExperimentConfig::kBlockSize);
+  BuildSpec spec = experimentSpec(cfg, build);
+  spec.section_at = [section](double) { return std::vector<PolygonWithHoles>{section}; };
+  ExperimentRun run = runOnTwin(cfg, spec, nominalPrism(section, 0.0, spec.total_height), obs);
+  const double top = spec.total_height;
   const double half_block = 0.5 * ExperimentConfig::kBlockSize;
-  const ErrorBreakdown where = volumeErrorBreakdown(twin.map(), half_block, half_block, top);
+  const ErrorBreakdown where = volumeErrorBreakdown(run.final_map, half_block, half_block, top);
   run.footprint_error = where.total() - where.outside;
   // The paper's measure: the final on-machine scan, as the cell takes it, inside the footprint.
   const Point3 lo(-half_block, -half_block, 0.0);
-  const AssembledScan final_scan = scanTwin(twin.map(), lo, -lo, top, cfg.final_scan, cfg.seed + 2000);
+  const AssembledScan final_scan = scanTwin(run.final_map, lo, -lo, top, cfg.final_scan, cfg.seed + 2000);
   run.paper_measure = scanVolumeError(*final_scan.cloud, {section}, top);
-  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return run;
 }
 

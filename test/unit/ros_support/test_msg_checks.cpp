@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ros_support/guarded.hpp"
 #include "ros_support/msg_checks.hpp"
 
 using namespace laam_correction;
