@@ -169,8 +169,8 @@ void RapidBridgeNodelet::loadParameters(ros::NodeHandle& pnh) {
   pnh.param<std::string>("egm_bind_address", options_.egm_bind_address, "0.0.0.0");
   // Only the controller's datagrams count (a stream from anyone else must not mask EGM loss).
   pnh.param<std::string>("egm_source_address", options_.egm_source.address, rws_options_.host);  // IPv4
-  pnh.param("egm_source_port", options_.egm_source.port, 0);  // UDP port, 0 = any
-  pnh.param("egm_timeout", options_.egm_timeout, 0.5);  // s (wall)
+  pnh.param("egm_source_port", options_.egm_source.port, 0);                                     // UDP port, 0 = any
+  pnh.param("egm_timeout", options_.egm_timeout, 0.5);                                           // s (wall)
   pnh.param("require_egm", options_.require_egm, true);
   pnh.param("require_motors_on", options_.require_motors_on, true);
   // Supervision periods.

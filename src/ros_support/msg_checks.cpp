@@ -88,5 +88,4 @@ std::string checkHeightMap(const HeightMap& m) {
   return {};
 }
 
-
 }  // namespace laam_correction

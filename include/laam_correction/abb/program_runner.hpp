@@ -33,7 +33,7 @@ namespace laam {
 struct ProgramRunnerOptions {
   int egm_port = 6510;  // UDP port the controller streams EgmRobot to (0: ephemeral)
   std::string egm_bind_address = "0.0.0.0";
-  EgmSource egm_source;  // datagrams accepted only from here ("" = any: tests only)
+  EgmSource egm_source;                  // datagrams accepted only from here ("" = any: tests only)
   double egm_timeout = 0.5;              // s (wall), no EgmRobot for this long = stream lost
   bool require_egm = true;               // refuse to start without a live EGM stream
   bool require_motors_on = true;         // refuse to start unless ctrlstate is motoron
