@@ -103,8 +103,11 @@ TEST_F(CellClosedLoop, CorrectionIsPlannedAndExecutedThroughTheBridge) {
   // measured again after it.
   EXPECT_TRUE(fileWith(corr_result->output_dir + "/cycle_01/rapid", "correction"));
   EXPECT_TRUE(fileWith(corr_result->output_dir + "/cycle_01", "scan_after_correction.pcd"));
-  // The correction layers were deposited: the part measured after them is higher than before.
-  EXPECT_GT(c1["height_after_m"].get<double>(), c1["height_before_m"].get<double>() + 0.00025);  // m, half a layer
+  // The correction layers were deposited where the part was low: the mean measured after them
+  // is higher (they cover only the low share of the section, so the mean rises by that share x
+  // layers x h: a fifth of a layer at least here) and the part is flatter.
+  EXPECT_GT(c1["height_after_m"].get<double>(), c1["height_before_m"].get<double>() + 0.0001);  // m
+  EXPECT_LT(c1["delta_h_after_m"].get<double>(), c1["delta_h_m"].get<double>());
   // And the part ends flatter and closer to its nominal shape than the open loop with the same
   // seed: the final surface's peak-to-valley (after the last correction, if any) and the
   // integrated absolute volume error against the part.
