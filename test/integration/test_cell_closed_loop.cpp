@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -108,15 +109,13 @@ TEST_F(CellClosedLoop, CorrectionIsPlannedAndExecutedThroughTheBridge) {
   // layers x h: a fifth of a layer at least here) and the part is flatter.
   EXPECT_GT(c1["height_after_m"].get<double>(), c1["height_before_m"].get<double>() + 0.0001);  // m
   EXPECT_LT(c1["delta_h_after_m"].get<double>(), c1["delta_h_m"].get<double>());
-  // And the part ends flatter and closer to its nominal shape than the open loop with the same
-  // seed: the final surface's peak-to-valley (after the last correction, if any) and the
-  // integrated absolute volume error against the part.
-  auto final_dh = [](const nlohmann::json& summary) {
-    const auto& c = summary["cycles"].back();
-    return c["corrected"].get<bool>() ? c["delta_h_after_m"].get<double>() : c["delta_h_m"].get<double>();
-  };
-  EXPECT_LT(final_dh(corr), final_dh(open))
-      << "corrected final delta h " << final_dh(corr) << " m, open loop " << final_dh(open) << " m";
+  // And the part ends closer to its nominal shape than the open loop with the same seed: its
+  // final height (the open loop overgrows: real layers are taller than the programmed 0.5 mm,
+  // which the n_{i+1} update absorbs) and the integrated absolute volume error against the part.
+  // (The final delta h is no measure of flatness here: it is taken below the part's top, and the
+  // open loop's overgrown top leaves almost nothing below it.)
+  EXPECT_LT(std::abs(corr["height_error_m"].get<double>()), std::abs(open["height_error_m"].get<double>()))
+      << "corrected final height error " << corr["height_error_m"] << " m, open loop " << open["height_error_m"];
   EXPECT_LT(corr_result->volume_error, open_result->volume_error);
   EXPECT_GT(c1["delta_h_after_m"].get<double>(), 0.0);
   {
