@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "laam_correction/geometry/geometry_types.hpp"
+#include "laam_correction/planner/toolpath.hpp"
 
 namespace laam_test {
 
@@ -50,6 +51,18 @@ inline Side regionSide(const std::vector<laam::PolygonWithHoles>& region, const 
 inline laam::Ring square(double cx, double cy, double s) {
   const double h = s / 2;
   return laam::Ring{{{cx - h, cy - h}, {cx + h, cy - h}, {cx + h, cy + h}, {cx - h, cy + h}}};
+}
+
+/// One long laser track (60 mm at 3 mm/s: 20 s of controller time), for the interlock tests.
+inline laam::ToolPath longTrack() {
+  laam::ToolPath p;
+  laam::ToolSegment s;
+  s.start = laam::Point3(0.0, 0.0, 0.0125);
+  s.end = laam::Point3(0.06, 0.0, 0.0125);
+  s.speed = 0.003;
+  s.laser_on = true;
+  p.segments.push_back(s);
+  return p;
 }
 
 }  // namespace laam_test

@@ -26,6 +26,7 @@
 
 #include "laam_correction/abb/program_runner.hpp"
 #include "laam_correction/abb/rws_client.hpp"
+#include "test_helpers.hpp"
 
 namespace {
 
@@ -38,17 +39,7 @@ using laam::emu::EmulatorOptions;
 constexpr double kTimeScale = 5.0;
 constexpr double kLimit = 0.5 * kTimeScale;  // s, controller clock
 
-// One laser track of 60 mm at 3 mm/s (20 s of controller time).
-laam::ToolPath longTrack() {
-  laam::ToolPath p;
-  laam::ToolSegment s;
-  s.start = laam::Point3(0.0, 0.0, 0.0125);
-  s.end = laam::Point3(0.06, 0.0, 0.0125);
-  s.speed = 0.003;
-  s.laser_on = true;
-  p.segments.push_back(s);
-  return p;
-}
+using laam_test::longTrack;  // test_helpers.hpp: 60 mm at 3 mm/s, laser on
 
 // A UDP port the OS has free now, for the EGM stream (the runner binds it again at once).
 int freeUdpPort() {

@@ -10,6 +10,7 @@
 
 #include "laam_correction/abb/rapid/rapid_interpreter.hpp"
 #include "laam_correction/abb/rapid/rapid_writer.hpp"
+#include "test_helpers.hpp"
 
 namespace {
 
@@ -19,17 +20,7 @@ using laam::rapid::RapidTask;
 
 const std::vector<std::string> kSignals = {"doLaserOn", "doScanTrigger", "doPowderOn", "doGasOn", "doLaamHeartbeat"};
 
-// One long laser track (60 mm at 3 mm/s: 20 s of controller time).
-laam::ToolPath longTrack() {
-  laam::ToolPath p;
-  laam::ToolSegment s;
-  s.start = laam::Point3(0.0, 0.0, 0.0125);
-  s.end = laam::Point3(0.06, 0.0, 0.0125);
-  s.speed = 0.003;
-  s.laser_on = true;
-  p.segments.push_back(s);
-  return p;
-}
+using laam_test::longTrack;  // test_helpers.hpp: 60 mm at 3 mm/s, laser on
 
 struct TaskRun {
   std::unique_ptr<RapidTask> task;
